@@ -1,0 +1,77 @@
+cmake_minimum_required(VERSION 3.16)
+project(dbm VERSION 0.1.0 DESCRIPTION "Damaging beam-lattice kernels for quasi-brittle fracture"
+        LANGUAGES CXX)
+
+# Tests, benchmarks, examples and warnings only when dbm is the top-level project.
+set(DBM_TOP_LEVEL OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(DBM_TOP_LEVEL ON)
+endif()
+
+option(DBM_BUILD_TESTS "Build the dbm test suite" ${DBM_TOP_LEVEL})
+option(DBM_BUILD_BENCHMARKS "Build the dbm benchmarks (Google Benchmark)" ${DBM_TOP_LEVEL})
+option(DBM_BUILD_EXAMPLES "Build the dbm example programs" ${DBM_TOP_LEVEL})
+option(DBM_INSTALL "Generate the install target" ON)
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# ---- dbm::dbm: the header-only core (Eigen only) -------------------------------
+add_library(dbm INTERFACE)
+add_library(dbm::dbm ALIAS dbm)
+target_include_directories(dbm INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(dbm INTERFACE Eigen3::Eigen)
+target_compile_features(dbm INTERFACE cxx_std_17)
+
+# ---- dbm::gsl: the opt-in GSL reference rule (GSL is GPL) ---------------------
+find_package(GSL QUIET)
+if(GSL_FOUND)
+  add_library(dbm_gsl INTERFACE)
+  add_library(dbm::gsl ALIAS dbm_gsl)
+  set_target_properties(dbm_gsl PROPERTIES EXPORT_NAME gsl)
+  target_link_libraries(dbm_gsl INTERFACE dbm GSL::gsl)
+endif()
+
+if(DBM_INSTALL)
+  include(CMakePackageConfigHelpers)
+  set(DBM_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/dbm)  # header-only: arch independent
+  install(TARGETS dbm EXPORT dbmTargets)
+  install(DIRECTORY include/dbm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT dbmTargets NAMESPACE dbm:: DESTINATION ${DBM_CMAKE_DIR})
+  if(GSL_FOUND)
+    install(TARGETS dbm_gsl EXPORT dbmGslTargets)
+    install(EXPORT dbmGslTargets NAMESPACE dbm:: DESTINATION ${DBM_CMAKE_DIR})
+  endif()
+  configure_package_config_file(cmake/dbmConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/dbmConfig.cmake INSTALL_DESTINATION ${DBM_CMAKE_DIR})
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/dbmConfigVersion.cmake
+    COMPATIBILITY SameMajorVersion ARCH_INDEPENDENT)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dbmConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/dbmConfigVersion.cmake
+          DESTINATION ${DBM_CMAKE_DIR})
+endif()
+
+if(DBM_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(DBM_TOP_LEVEL)
+  # Warnings for the project's own programs only, never for consumers.
+  add_library(dbm_warnings INTERFACE)
+  target_compile_options(dbm_warnings INTERFACE
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
+endif()
+
+if(DBM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DBM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+if(DBM_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()

@@ -1,0 +1,7 @@
+// dbm — umbrella header: every core kernel (Eigen only).
+// The GSL reference rule is opt-in: <dbm/gsl/curvilinear_adaptive.hpp>.
+#pragma once
+
+#include <dbm/version.hpp>
+#include <dbm/error.hpp>
+#include <dbm/curvilinear.hpp>

@@ -1,0 +1,91 @@
+// dbm — errors and input validation.
+//
+// Every public set-up function (constructors of beam parameters, lattice
+// builders, ...) validates its input and throws dbm::parameter_error whose
+// message names the parameter, its value and the admissible range.  The
+// per-step kernels do not re-check (hot path): they state their
+// preconditions and assert them in debug builds only (DBM_ASSERT).
+#pragma once
+
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#ifndef DBM_ASSERT
+#define DBM_ASSERT(cond) assert(cond)
+#endif
+
+namespace dbm {
+
+/// Thrown for a parameter outside its admissible range (NaN included).
+class parameter_error : public std::invalid_argument {
+public:
+  parameter_error(std::string name, double value, std::string admissible,
+                  const std::string& why = {})
+      : std::invalid_argument(make_message(name, value, admissible, why)),
+        name_(std::move(name)), value_(value), admissible_(std::move(admissible)) {}
+
+  const std::string& name() const noexcept { return name_; }
+  double value() const noexcept { return value_; }
+  const std::string& admissible() const noexcept { return admissible_; }
+
+private:
+  static std::string make_message(const std::string& name, double value,
+                                  const std::string& admissible, const std::string& why) {
+    std::ostringstream os;
+    os.precision(std::numeric_limits<double>::max_digits10);
+    os << "dbm: parameter '" << name << "' = " << value;
+    if (!why.empty()) os << " " << why;
+    else os << " is outside its admissible range";
+    os << "; admissible: " << admissible;
+    return os.str();
+  }
+  std::string name_;
+  double value_;
+  std::string admissible_;
+};
+
+namespace detail {
+
+/// The plain value of a scalar: arithmetic types, or types with .value()
+/// (Eigen's AutoDiffScalar), so that set-up checks work for dual numbers too.
+template <class T>
+double to_double(const T& x) {
+  if constexpr (std::is_arithmetic_v<T>) return static_cast<double>(x);
+  else return to_double(x.value());
+}
+
+inline std::string format_number(double v) {
+  std::ostringstream os;
+  os.precision(std::numeric_limits<double>::max_digits10);
+  os << v;
+  return os.str();
+}
+
+// Written as !(x > lo) so that NaN is rejected by every check.
+template <class T>
+void require_positive(const char* name, const T& value) {
+  const double v = to_double(value);
+  if (!(v > 0.0) || !std::isfinite(v)) throw parameter_error(name, v, "finite and > 0");
+}
+
+template <class T>
+void require_non_negative(const char* name, const T& value) {
+  const double v = to_double(value);
+  if (!(v >= 0.0) || !std::isfinite(v)) throw parameter_error(name, v, "finite and >= 0");
+}
+
+/// Open interval (lo, hi).
+template <class T>
+void require_open_interval(const char* name, const T& value, double lo, double hi) {
+  const double v = to_double(value);
+  if (!(v > lo && v < hi))
+    throw parameter_error(name, v, "(" + format_number(lo) + ", " + format_number(hi) + ")");
+}
+
+}  // namespace detail
+}  // namespace dbm

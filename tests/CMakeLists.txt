@@ -1,0 +1,20 @@
+find_package(doctest REQUIRED)
+
+# One executable per suite (parallel builds, readable ctest output), sharing
+# one doctest main.
+add_library(dbm_test_main OBJECT unit/main.cpp)
+target_link_libraries(dbm_test_main PUBLIC doctest::doctest dbm::dbm)
+
+file(GLOB DBM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
+foreach(src IN LISTS DBM_TEST_SOURCES)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src} $<TARGET_OBJECTS:dbm_test_main>)
+  target_link_libraries(${name} PRIVATE dbm::dbm doctest::doctest dbm_warnings)
+  if(TARGET dbm::gsl)
+    target_link_libraries(${name} PRIVATE dbm::gsl)
+    target_compile_definitions(${name} PRIVATE DBM_TEST_HAVE_GSL=1)
+  endif()
+  add_test(NAME ${name} COMMAND ${name})
+endforeach()
+
+add_subdirectory(downstream)
