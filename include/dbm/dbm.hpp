@@ -5,3 +5,7 @@
 #include <dbm/version.hpp>
 #include <dbm/error.hpp>
 #include <dbm/curvilinear.hpp>
+#include <dbm/pseudo_modes.hpp>
+#include <dbm/mixed_mode.hpp>
+#include <dbm/damage_law.hpp>
+#include <dbm/closure.hpp>

@@ -59,6 +59,13 @@ double to_double(const T& x) {
   else return to_double(x.value());
 }
 
+/// Machine epsilon of T's arithmetic (double's for non-arithmetic scalars).
+template <class T>
+constexpr double scalar_epsilon() {
+  if constexpr (std::is_arithmetic_v<T>) return static_cast<double>(std::numeric_limits<T>::epsilon());
+  else return std::numeric_limits<double>::epsilon();
+}
+
 inline std::string format_number(double v) {
   std::ostringstream os;
   os.precision(std::numeric_limits<double>::max_digits10);

@@ -1,0 +1,84 @@
+// dbm — projection of the two pseudo modes onto the mixed mode (paper eq 11-12;
+// DESIGN.md section 6).
+//
+// With a = <delta_I*> and b = delta_II* (both >= 0), beta = b / a:
+//   delta~   = sqrt(a^2 + b^2)          (the printed eq 11 misprints this, DESIGN 6)
+//   K~       = sqrt((K_I^2 a^2 + K_II^2 b^2) / (a^2 + b^2))
+//   delta~_e = de_I de_II sqrt((a^2 + b^2) / (de_II^2 a^2 + de_I^2 b^2))
+//   G~_f     = (de_II^2 a^2 G_I + de_I^2 b^2 G_II) / (de_II^2 a^2 + de_I^2 b^2)
+// K~, delta~_e and G~_f are homogeneous of degree 0 in (a, b).  They are
+// evaluated in the ratio t = min(a, b) / max(a, b) in [0, 1], normalised to the
+// dominant mode: no squares of dimensional quantities (no overflow or underflow
+// for tiny or huge magnitudes, float included), no beta (finite at beta = 0 and
+// beta = infinity), and the pure-mode values come out exactly at both ends.
+// a = b = 0 takes the pure mode I* values.
+#pragma once
+
+#include <dbm/error.hpp>
+#include <dbm/pseudo_modes.hpp>
+
+#include <cmath>
+
+namespace dbm {
+
+/// The mixed-mode cohesive law at one instant (eq 11).
+template <class T>
+struct mixed_mode_state {
+  T opening;             ///< delta~, same unit as the openings
+  T stiffness;           ///< K~, stress per opening
+  T elastic_limit;       ///< delta~_e; damage starts at opening >= elastic_limit (eq 2)
+  T fracture_energy;     ///< G~_f = fracture_energy_I + fracture_energy_II
+  T fracture_energy_I;   ///< mode I* term of G~_f (eq 11, used in paper 2.6)
+  T fracture_energy_II;  ///< mode II* term of G~_f
+};
+
+/// Mixed-mode projection of eq 11 for openings a = <delta_I*> >= 0 and
+/// b = delta_II* >= 0, pure-mode stiffnesses K_I, K_II > 0, limits and energies
+/// from the beam's pseudo_mode_constants.
+template <class T>
+mixed_mode_state<T> mixed_mode(const T& a, const T& b, const T& K_I, const T& K_II,
+                               const T& delta_e_I, const T& delta_e_II, const T& G_f_I,
+                               const T& G_f_II) {
+  using std::sqrt;
+  DBM_ASSERT(!(a < T(0)) && !(b < T(0)));
+  const bool mode_I_dominant = !(b > a);  // also for a = b = 0
+  const T big = mode_I_dominant ? a : b;
+  const T small = mode_I_dominant ? b : a;
+  const T t = big > T(0) ? T(small / big) : T(0);
+  const T t2 = t * t;
+  const T n2 = T(1) + t2;  // (a^2 + b^2) / big^2, in [1, 2]
+
+  // Dominant mode d, other mode o: every ratio below is "other over dominant".
+  const T K_d = mode_I_dominant ? K_I : K_II;
+  const T K_o = mode_I_dominant ? K_II : K_I;
+  const T de_d = mode_I_dominant ? delta_e_I : delta_e_II;
+  const T de_o = mode_I_dominant ? delta_e_II : delta_e_I;
+  const T G_d = mode_I_dominant ? G_f_I : G_f_II;
+  const T G_o = mode_I_dominant ? G_f_II : G_f_I;
+
+  const T k = K_o / K_d;
+  const T r = de_d / de_o;  // de_d^2 / de_o^2 weighs the other mode's energy
+  const T x = r * r * t2;
+  const T denom = T(1) + x;
+
+  mixed_mode_state<T> m;
+  m.opening = big * sqrt(n2);
+  m.stiffness = K_d * sqrt((T(1) + k * k * t2) / n2);
+  m.elastic_limit = de_d * sqrt(n2 / denom);
+  const T G_dom = G_d / denom;
+  const T G_oth = G_o * x / denom;
+  m.fracture_energy_I = mode_I_dominant ? G_dom : G_oth;
+  m.fracture_energy_II = mode_I_dominant ? G_oth : G_dom;
+  m.fracture_energy = G_dom + G_oth;
+  return m;
+}
+
+/// Convenience overload on a beam's constants and pseudo-mode openings.
+template <class T>
+mixed_mode_state<T> mixed_mode(const pseudo_mode_constants<T>& c,
+                               const pseudo_mode_openings<T>& o) {
+  return mixed_mode(o.opening_I, o.opening_II, c.K_I, o.K_II, c.delta_e_I, c.delta_e_II, c.G_f_I,
+                    c.G_f_II);
+}
+
+}  // namespace dbm

@@ -1,0 +1,194 @@
+// dbm — pseudo modes I* and II* of a beam (paper eq 5-10; DESIGN.md section 5).
+//
+// Mode I*  : first-order elongation, opening <L - L0> (Macaulay bracket: a
+//            compressed beam does not open in mode I*).
+// Mode II* : curvilinear excess delta_sb = L_curve - L (shear and bending) plus
+//            the torsion opening r |theta_t|.
+// Stiffnesses are per unit section area (stress per opening, Pa/m), limits are
+// openings (m) and energies are per unit beam section area (J/m^2), so that
+// the cohesive law relates stress to opening as the paper states (section 2.3.1).
+#pragma once
+
+#include <dbm/error.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace dbm {
+
+/// Material parameters of the damage law (paper Tables 2, 5).
+template <class T>
+struct damage_parameters {
+  T G_f_I;    ///< mode I fracture energy of the material, J/m^2 (energy / area)
+  T eps_e_I;  ///< elastic limit strain in mode I, dimensionless
+  T alpha;    ///< mode II* / mode I* ratio of limits and energies (eq 9), dimensionless
+};
+
+/// Validated damage parameters: all three finite and > 0.
+template <class T>
+damage_parameters<T> make_damage_parameters(const T& G_f_I, const T& eps_e_I, const T& alpha) {
+  detail::require_positive("G_f_I", G_f_I);
+  detail::require_positive("eps_e_I", eps_e_I);
+  detail::require_positive("alpha", alpha);
+  return {G_f_I, eps_e_I, alpha};
+}
+
+/// Which shear stiffness K_shear enters K_II* (eq 6, 10).
+enum class shear_stiffness_form {
+  /// 12 E0 I / (A L0^3): the Euler-Bernoulli transverse stiffness per unit section
+  /// area, Pa/m like every other stiffness (default).
+  euler_bernoulli,
+  /// E0 I / (L0^2 r) as printed in eq 6: units Pa*m, so results depend on the
+  /// unit system.  Kept to compare with the paper.
+  printed
+};
+
+/// Geometry and elasticity of one beam as the pseudo modes need it.
+template <class T>
+struct beam_section {
+  T L0;         ///< rest length
+  T radius;     ///< beam radius r
+  T E0;         ///< undamaged Young modulus
+  T nu;         ///< Poisson ratio, in (-1, 0.5)
+  T A_voronoi;  ///< Voronoi face shared by the two elements (fig. 3)
+};
+
+/// Per-beam constants of the two pseudo modes, computed once when the beam is
+/// set up (eq 5-9).
+template <class T>
+struct pseudo_mode_constants {
+  T K_I;         ///< E0 / L0                        (eq 5, 8)
+  T K_shear;     ///< see shear_stiffness_form         (eq 6)
+  T K_bending;   ///< E0 / L0                        (eq 6)
+  T K_torsion;   ///< E0 / ((1 + nu) L0)             (eq 7)
+  T delta_e_I;   ///< eps_e,I L0                      (eq 8)
+  T delta_e_II;  ///< alpha delta_e,I                 (eq 9)
+  T G_f_I;       ///< (A / A_voronoi) G_f,I, per unit beam area (eq 8)
+  T G_f_II;      ///< alpha G_f,I*                    (eq 9)
+  T radius;      ///< r, turns the torsion angle into an opening (eq 7)
+};
+
+namespace detail {
+
+/// Smallest mode I* beam energy G_f,I* for which the damage law does not snap
+/// back at any mixity (DESIGN 7): lambda = G~f / (K~ de~) - de~ / 2 > 0, i.e.
+/// G~f > K~ de~^2 / 2 for every direction of (a, b) and every admissible K_II
+/// (a convex combination of K_shear, K_bending, K_torsion, so K_II <= K_max).
+///
+/// With u = a^2 / (a^2 + b^2) the condition reads
+///     G_f,I* (u + (1 - u) / alpha) / de_I^2 > sqrt(K_I^2 u + K_max^2 (1 - u)) / 2,
+/// so the bound is max over u in [0, 1] of g(u) = de_I^2 sqrt(p + q u) / (2 (m + n u))
+/// with p = K_max^2, q = K_I^2 - K_max^2, m = 1 / alpha, n = 1 - 1 / alpha.
+/// g'(u) has the sign of the linear q (m + n u) - 2 n (p + q u): g is unimodal,
+/// and its maximum is at u = 0, u = 1 or the stationary point.
+inline double snap_back_energy_bound(double K_I, double K_max, double delta_e_I, double alpha) {
+  // Stiffnesses enter as ratios to K_max, so that their squares cannot overflow.
+  const double kI = K_I / K_max;
+  const double p = 1.0, q = kI * kI - 1.0, m = 1.0 / alpha, n = 1.0 - 1.0 / alpha;
+  auto g = [&](double u) { return std::sqrt(p + q * u) / (2.0 * (m + n * u)); };
+  double worst = std::max(g(0.0), g(1.0));
+  if (n != 0.0 && q != 0.0) {
+    const double u_star = (q * m - 2.0 * n * p) / (n * q);
+    if (u_star > 0.0 && u_star < 1.0) worst = std::max(worst, g(u_star));
+  }
+  return worst * K_max * delta_e_I * delta_e_I;
+}
+
+}  // namespace detail
+
+/// The constants of eq 5-9 for one beam, validated.
+///
+/// Throws parameter_error for non-positive or non-finite L0, radius, E0,
+/// A_voronoi, for nu outside (-1, 0.5), and when the damage law would snap
+/// back (DESIGN 7); that message gives the smallest admissible G_f_I.
+template <class T>
+pseudo_mode_constants<T> make_pseudo_mode_constants(
+    const beam_section<T>& s, const damage_parameters<T>& d,
+    shear_stiffness_form form = shear_stiffness_form::euler_bernoulli) {
+  detail::require_positive("L0", s.L0);
+  detail::require_positive("radius", s.radius);
+  detail::require_positive("E0", s.E0);
+  detail::require_open_interval("nu", s.nu, -1.0, 0.5);
+  detail::require_positive("A_voronoi", s.A_voronoi);
+  detail::require_positive("G_f_I", d.G_f_I);
+  detail::require_positive("eps_e_I", d.eps_e_I);
+  detail::require_positive("alpha", d.alpha);
+
+  const T pi = T(3.14159265358979323846);
+  const T A = pi * s.radius * s.radius;
+  pseudo_mode_constants<T> c;
+  c.K_I = s.E0 / s.L0;
+  c.K_bending = s.E0 / s.L0;
+  c.K_torsion = s.E0 / ((T(1) + s.nu) * s.L0);
+  // 12 E0 I / (A L0^3) with I / A = r^2 / 4.
+  c.K_shear = form == shear_stiffness_form::euler_bernoulli
+                  ? T(T(3) * s.E0 * s.radius * s.radius / (s.L0 * s.L0 * s.L0))
+                  : T(s.E0 * (pi * s.radius * s.radius * s.radius / T(4)) / (s.L0 * s.L0));
+  c.delta_e_I = d.eps_e_I * s.L0;
+  c.delta_e_II = d.alpha * c.delta_e_I;
+  c.G_f_I = (A / s.A_voronoi) * d.G_f_I;
+  c.G_f_II = d.alpha * c.G_f_I;
+  c.radius = s.radius;
+
+  // Snap-back check, in double, with a margin of a few rounding errors of T so
+  // that lambda also comes out > 0 in T's arithmetic (it is a difference).
+  const double K_max = std::max({detail::to_double(c.K_shear), detail::to_double(c.K_bending),
+                                 detail::to_double(c.K_torsion), detail::to_double(c.K_I)});
+  const double beam_bound = detail::snap_back_energy_bound(
+      detail::to_double(c.K_I), K_max, detail::to_double(c.delta_e_I), detail::to_double(d.alpha));
+  const double margin = 1.0 + 64.0 * detail::scalar_epsilon<T>();
+  const double area_ratio = detail::to_double(A) / detail::to_double(s.A_voronoi);
+  const double min_material = margin * beam_bound / area_ratio;
+  if (!(detail::to_double(d.G_f_I) > min_material))
+    throw parameter_error(
+        "G_f_I", detail::to_double(d.G_f_I), "> " + detail::format_number(min_material),
+        "makes the damage law snap back for this beam (fracture energy below the elastic "
+        "energy at the peak: L0 = " + detail::format_number(detail::to_double(s.L0)) +
+            ", radius = " + detail::format_number(detail::to_double(s.radius)) +
+            ", E0 = " + detail::format_number(detail::to_double(s.E0)) +
+            ", eps_e_I = " + detail::format_number(detail::to_double(d.eps_e_I)) + ")");
+  return c;
+}
+
+/// Pseudo-mode openings and the mode II* stiffness at one instant.
+template <class T>
+struct pseudo_mode_openings {
+  T opening_I;   ///< a = <L - L0> >= 0                 (eq 8, DESIGN 5)
+  T delta_sb;    ///< L_curve - L >= 0                  (eq 6)
+  T delta_t;     ///< r |theta_t| >= 0                  (eq 7)
+  T opening_II;  ///< b = delta_sb + delta_t >= 0        (eq 9)
+  T K_II;        ///< weighted stiffness of eq 9-10
+};
+
+/// Pseudo modes of eq 8-10 from the beam's kinematics and its undamaged forces.
+///
+/// elongation = L - L0 (signed); delta_sb from curvilinear_excess(); theta_t the
+/// torsion angle; shear_force = |F_y| + |F_z|; bending_force = (|M_y| + |M_z|) / L
+/// with each moment the mean of the two ends' magnitudes (both >= 0; damage scales
+/// them alike, so the undamaged values give the same weights).
+/// Guards (DESIGN 5): shear_force + bending_force = 0 splits delta_sb's share
+/// evenly between K_shear and K_bending; opening_II = 0 gives K_II = K_bending.
+template <class T>
+pseudo_mode_openings<T> pseudo_modes(const pseudo_mode_constants<T>& c, const T& elongation,
+                                     const T& delta_sb, const T& theta_t, const T& shear_force,
+                                     const T& bending_force) {
+  using std::abs;
+  using std::max;
+  DBM_ASSERT(!(delta_sb < T(0)) && !(shear_force < T(0)) && !(bending_force < T(0)));
+  pseudo_mode_openings<T> o;
+  o.opening_I = max(elongation, T(0));
+  o.delta_sb = delta_sb;
+  o.delta_t = c.radius * abs(theta_t);
+  o.opening_II = o.delta_sb + o.delta_t;
+  // f_shear K_shear + f_bending K_bending, per unit of delta_sb / delta_II (eq 10).
+  const T w = shear_force + bending_force;
+  const T k_sb = w > T(0) ? T((shear_force * c.K_shear + bending_force * c.K_bending) / w)
+                          : T(T(0.5) * (c.K_shear + c.K_bending));
+  o.K_II = o.opening_II > T(0) ? T((o.delta_sb * k_sb + o.delta_t * c.K_torsion) / o.opening_II)
+                               : c.K_bending;
+  return o;
+}
+
+}  // namespace dbm

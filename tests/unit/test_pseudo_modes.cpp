@@ -1,0 +1,217 @@
+// Pseudo modes (DESIGN 5): constants of eq 5-9, the Macaulay bracket, the weights
+// of eq 10 and their guards, unit invariance of the whole chain, and bad input.
+#include <dbm/closure.hpp>
+#include <dbm/damage_law.hpp>
+#include <dbm/mixed_mode.hpp>
+#include <dbm/pseudo_modes.hpp>
+
+#include "support.hpp"
+
+#include <limits>
+#include <random>
+
+namespace {
+
+template <class T>
+dbm::beam_section<T> section() {
+  return {T(3.6e-3), T(1.08e-3), T(189.5e9), T(0.3), T(9.5e-6)};
+}
+template <class T>
+dbm::damage_parameters<T> params() {
+  return dbm::make_damage_parameters(T(50), T(8e-5), T(8));
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("constants of eq 5-9", T, float, double) {
+  const auto s = section<T>();
+  const auto c = dbm::make_pseudo_mode_constants(s, params<T>());
+  const long double L0 = s.L0, r = s.radius, E0 = s.E0, nu = s.nu, Av = s.A_voronoi;
+  const long double pi = 3.14159265358979323846264338327950288L;
+  const long double A = pi * r * r, I = pi * r * r * r * r / 4;
+  const T eps = std::numeric_limits<T>::epsilon();
+  DBM_CHECK_CLOSE(c.K_I, E0 / L0, 4 * eps, 0);
+  DBM_CHECK_CLOSE(c.K_bending, E0 / L0, 4 * eps, 0);
+  DBM_CHECK_CLOSE(c.K_torsion, E0 / ((1 + nu) * L0), 4 * eps, 0);
+  DBM_CHECK_CLOSE(c.K_shear, 12 * E0 * I / (A * L0 * L0 * L0), 16 * eps, 0);
+  DBM_CHECK_CLOSE(c.delta_e_I, 8e-5L * L0, 4 * eps, 0);
+  DBM_CHECK_CLOSE(c.delta_e_II, 8 * 8e-5L * L0, 4 * eps, 0);
+  DBM_CHECK_CLOSE(c.G_f_I, A / Av * 50, 16 * eps, 0);
+  DBM_CHECK_CLOSE(c.G_f_II, 8 * A / Av * 50, 16 * eps, 0);
+  const auto printed =
+      dbm::make_pseudo_mode_constants(s, params<T>(), dbm::shear_stiffness_form::printed);
+  DBM_CHECK_CLOSE(printed.K_shear, E0 * I / (L0 * L0 * r), 16 * eps, 0);
+}
+
+TEST_CASE_TEMPLATE("mode I* opening is the Macaulay bracket of the elongation", T, float, double) {
+  const auto c = dbm::make_pseudo_mode_constants(section<T>(), params<T>());
+  const auto o = dbm::pseudo_modes(c, T(-1e-6), T(0), T(0), T(0), T(0));
+  CHECK(o.opening_I == T(0));
+  // A compressed beam accumulates no damage whatever the compression.
+  dbm::damage_state<T> st;
+  for (int i = 1; i <= 100; ++i) {
+    const auto oi = dbm::pseudo_modes(c, T(-1e-5) * T(i), T(0), T(0), T(0), T(0));
+    st = dbm::update_damage(st, dbm::mixed_mode(c, oi));
+  }
+  CHECK(st.one_minus_D == T(1));
+  CHECK(dbm::pseudo_modes(c, T(2e-7), T(0), T(0), T(0), T(0)).opening_I == T(2e-7));
+}
+
+TEST_CASE_TEMPLATE("K_II weights of eq 10 and their guards", T, float, double) {
+  const auto c = dbm::make_pseudo_mode_constants(section<T>(), params<T>());
+  const T eps = std::numeric_limits<T>::epsilon();
+  // Pure torsion: K_torsion; the torsion opening is r |theta|.
+  const auto t = dbm::pseudo_modes(c, T(0), T(0), T(-2e-3), T(0), T(0));
+  DBM_CHECK_CLOSE(t.delta_t, c.radius * T(2e-3), 2 * eps, 0);
+  DBM_CHECK_CLOSE(t.K_II, c.K_torsion, 2 * eps, 0);
+  // Pure bending without shear force (C shape): K_bending.
+  CHECK(dbm::pseudo_modes(c, T(0), T(1e-9), T(0), T(0), T(5)).K_II == c.K_bending);
+  // Shear force only: K_shear.
+  DBM_CHECK_CLOSE(dbm::pseudo_modes(c, T(0), T(1e-9), T(0), T(5), T(0)).K_II, c.K_shear, 2 * eps, 0);
+  // No force at all: delta_sb's share split evenly.
+  DBM_CHECK_CLOSE(dbm::pseudo_modes(c, T(0), T(1e-9), T(0), T(0), T(0)).K_II,
+                  (c.K_shear + c.K_bending) / 2, 2 * eps, 0);
+  // No mode II* opening: K_bending (weight zero anyway).
+  CHECK(dbm::pseudo_modes(c, T(1e-7), T(0), T(0), T(3), T(4)).K_II == c.K_bending);
+  // Mixed: the weighted mean of eq 10 written out.
+  const T dsb = T(3e-9), th = T(1e-6), Fs = T(2), Tb = T(3);
+  const auto m = dbm::pseudo_modes(c, T(0), dsb, th, Fs, Tb);
+  const long double dII = dsb + c.radius * th;
+  const long double f_s = Fs / (Fs + Tb) * dsb / dII, f_b = Tb / (Fs + Tb) * dsb / dII,
+                    f_t = c.radius * th / dII;
+  DBM_CHECK_CLOSE(f_s + f_b + f_t, 1.0L, 8 * eps, 0);
+  DBM_CHECK_CLOSE(m.K_II, f_s * c.K_shear + f_b * c.K_bending + f_t * c.K_torsion, 8 * eps, 0);
+  // Random inputs: K_II stays within the three stiffnesses (convex combination).
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  const T lo = std::min({c.K_shear, c.K_bending, c.K_torsion});
+  const T hi = std::max({c.K_shear, c.K_bending, c.K_torsion});
+  for (int i = 0; i < 1000; ++i) {
+    const auto o = dbm::pseudo_modes(c, T(u(rng) - 0.5), T(1e-8 * u(rng)), T(1e-5 * (u(rng) - 0.5)),
+                                     T(u(rng)), T(u(rng)));
+    CHECK(o.K_II >= lo * (1 - 4 * eps));
+    CHECK(o.K_II <= hi * (1 + 4 * eps));
+  }
+}
+
+TEST_CASE_TEMPLATE("unit invariance: SI and mm-tonne-s give the same damage and energies", T,
+                   float, double) {
+  // mm-tonne-s: lengths x1e3, stresses (Pa -> MPa) x1e-6, energies per area
+  // (J/m^2 = N/m -> N/mm) x1e-3.
+  const auto si = section<T>();
+  const dbm::beam_section<T> mm{si.L0 * T(1e3), si.radius * T(1e3), si.E0 * T(1e-6), si.nu,
+                                si.A_voronoi * T(1e6)};
+  const auto c_si = dbm::make_pseudo_mode_constants(si, params<T>());
+  const auto c_mm = dbm::make_pseudo_mode_constants(
+      mm, dbm::make_damage_parameters(T(50e-3), T(8e-5), T(8)));
+  const auto printed_si =
+      dbm::make_pseudo_mode_constants(si, params<T>(), dbm::shear_stiffness_form::printed);
+  const auto printed_mm = dbm::make_pseudo_mode_constants(
+      mm, dbm::make_damage_parameters(T(50e-3), T(8e-5), T(8)), dbm::shear_stiffness_form::printed);
+  const T eps = std::numeric_limits<T>::epsilon();
+  dbm::damage_state<T> d_si, d_mm;
+  for (int i = 0; i <= 400; ++i) {
+    // A loading path in SI metres, mixing tension, bending with shear, torsion.
+    const T s = T(i) / T(400);
+    const T elong = T(3e-6) * s, dsb = T(2e-7) * s * s, theta = T(4e-4) * s;
+    const T Fs = T(0.7) + s, Tb = T(1.3);  // forces in N in both systems
+    const auto o_si = dbm::pseudo_modes(c_si, elong, dsb, theta, Fs, Tb);
+    const auto o_mm =
+        dbm::pseudo_modes(c_mm, T(elong * T(1e3)), T(dsb * T(1e3)), theta, Fs, Tb);
+    const auto m_si = dbm::mixed_mode(c_si, o_si);
+    const auto m_mm = dbm::mixed_mode(c_mm, o_mm);
+    d_si = dbm::update_damage(d_si, m_si);
+    d_mm = dbm::update_damage(d_mm, m_mm);
+    CAPTURE(i);
+    DBM_CHECK_CLOSE(d_mm.one_minus_D, d_si.one_minus_D, 64 * eps, 64 * eps);
+    CHECK(d_mm.broken == d_si.broken);
+    // Dimensionless energies: G~_f / (K~ de~^2) and opening / de~.
+    const long double g_si = m_si.fracture_energy / (m_si.stiffness * m_si.elastic_limit *
+                                                     m_si.elastic_limit);
+    const long double g_mm = m_mm.fracture_energy / (m_mm.stiffness * m_mm.elastic_limit *
+                                                     m_mm.elastic_limit);
+    DBM_CHECK_CLOSE(g_mm, g_si, 32 * eps, 0);
+    DBM_CHECK_CLOSE(m_mm.opening / m_mm.elastic_limit, m_si.opening / m_si.elastic_limit, 32 * eps,
+                    0);
+  }
+  CHECK(d_si.damage() > T(0.1));  // the path does damage the beam
+  // The printed K_shear (Pa*m) is not invariant: its dimensionless ratio to K_I moves by 1e6.
+  const double ratio_si = double(printed_si.K_shear / printed_si.K_I);
+  const double ratio_mm = double(printed_mm.K_shear / printed_mm.K_I);
+  CHECK(ratio_mm / ratio_si == doctest::Approx(1e6).epsilon(1e-4));
+}
+
+TEST_CASE("bad input is rejected with the parameter, its value and the range") {
+  const auto s = section<double>();
+  const auto p = params<double>();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  auto expect = [](auto&& make, const char* name, const char* range_part) {
+    try {
+      make();
+      FAIL("accepted bad ", name);
+    } catch (const dbm::parameter_error& e) {
+      const std::string what = e.what();
+      CAPTURE(what);
+      CHECK(e.name() == name);
+      CHECK(what.find(std::string("'") + name + "'") != std::string::npos);
+      CHECK(what.find(range_part) != std::string::npos);
+    }
+  };
+  for (double bad : {0.0, -1.0, nan, inf}) {
+    CAPTURE(bad);
+    auto with = [&](auto field) {
+      auto b = s;
+      b.*field = bad;
+      return [b, p] { return dbm::make_pseudo_mode_constants(b, p); };
+    };
+    expect(with(&dbm::beam_section<double>::L0), "L0", "> 0");
+    expect(with(&dbm::beam_section<double>::radius), "radius", "> 0");
+    expect(with(&dbm::beam_section<double>::E0), "E0", "> 0");
+    expect(with(&dbm::beam_section<double>::A_voronoi), "A_voronoi", "> 0");
+    expect([&] { return dbm::make_damage_parameters(bad, 8e-5, 8.0); }, "G_f_I", "> 0");
+    expect([&] { return dbm::make_damage_parameters(50.0, bad, 8.0); }, "eps_e_I", "> 0");
+    expect([&] { return dbm::make_damage_parameters(50.0, 8e-5, bad); }, "alpha", "> 0");
+  }
+  for (double bad_nu : {-1.0, 0.5, 0.7, -3.0, nan}) {
+    auto b = s;
+    b.nu = bad_nu;
+    expect([&] { return dbm::make_pseudo_mode_constants(b, p); }, "nu", "(-1, 0.5)");
+  }
+  // A bad value reported as given.
+  try {
+    dbm::make_damage_parameters(50.0, 8e-5, -2.5);
+  } catch (const dbm::parameter_error& e) {
+    CHECK(std::string(e.what()).find("-2.5") != std::string::npos);
+    CHECK(e.value() == -2.5);
+  }
+}
+
+TEST_CASE_TEMPLATE("closure of eq 13-14: only in compression, normal force over A_voronoi", T,
+                   float, double) {
+  const auto s = section<T>();
+  const T eps = std::numeric_limits<T>::epsilon();
+  dbm::damage_state<T> d;
+  d.one_minus_D = T(0.25);
+  const T L_c = s.L0 * T(0.999), L_t = s.L0 * T(1.001);
+  const auto cc = dbm::closure(d, s.E0, s.A_voronoi, s.L0, L_c);
+  DBM_CHECK_CLOSE(cc.normal_force, T(0.75) * s.E0 * s.A_voronoi * (L_c - s.L0) / s.L0, 8 * eps, 0);
+  CHECK(cc.normal_force < T(0));
+  CHECK(cc.transverse_factor == T(0.75));
+  // Damaged normal force plus closure: (1 - D) E0 A + D E0 A_voronoi, over the strain.
+  const auto ct = dbm::closure(d, s.E0, s.A_voronoi, s.L0, L_t);
+  CHECK(ct.normal_force == T(0));
+  CHECK(ct.transverse_factor == T(0));
+  // Undamaged beam: nothing to close.
+  const auto c0 = dbm::closure(dbm::damage_state<T>{}, s.E0, s.A_voronoi, s.L0, L_c);
+  CHECK(c0.normal_force == T(0));
+  CHECK(c0.transverse_factor == T(0));
+  // Broken beam: frictionless contact, full Voronoi stiffness, no moments.
+  dbm::damage_state<T> b;
+  b.broken = true;
+  b.one_minus_D = T(0);
+  const auto cb = dbm::closure(b, s.E0, s.A_voronoi, s.L0, L_c);
+  DBM_CHECK_CLOSE(cb.normal_force, s.E0 * s.A_voronoi * (L_c - s.L0) / s.L0, 8 * eps, 0);
+  CHECK(cb.transverse_factor == T(0));
+  CHECK(dbm::closure(b, s.E0, s.A_voronoi, s.L0, L_t).normal_force == T(0));
+}
