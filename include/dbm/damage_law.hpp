@@ -8,7 +8,8 @@
 // lose it.  Energy identity (fixed mixity):
 //   K~ delta~_e^2 / 2 + int_{delta~_e}^inf (1 - D) K~ delta~ d delta~ = G~_f.
 // The cut-off drops the tail K~ delta~_e lambda / 100 of that integral: a beam
-// breaks while it still carries 1% of the peak stress (eq 4).
+// breaks while it still carries 1% of the peak stress (eq 4), so the work a
+// beam takes up to rupture is G~_f - K~ delta~_e lambda / 100 (about 0.99 G~_f).
 #pragma once
 
 #include <dbm/error.hpp>
