@@ -9,3 +9,12 @@ foreach(src IN LISTS DBM_BENCH_SOURCES)
     target_compile_definitions(${name} PRIVATE DBM_BENCH_HAVE_GSL=1)
   endif()
 endforeach()
+
+# Accuracy half of the curvilinear accuracy-cost table (docs/accuracy-cost.md):
+# a plain program, not a Google Benchmark.
+add_executable(curvilinear_accuracy curvilinear_accuracy.cpp)
+target_link_libraries(curvilinear_accuracy PRIVATE dbm::dbm dbm_warnings)
+if(TARGET dbm::gsl)
+  target_link_libraries(curvilinear_accuracy PRIVATE dbm::gsl)
+  target_compile_definitions(curvilinear_accuracy PRIVATE DBM_BENCH_HAVE_GSL=1)
+endif()
