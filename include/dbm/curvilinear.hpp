@@ -36,14 +36,21 @@ namespace curvilinear {
 struct second_order {};
 
 /// Gauss-Legendre quadrature with N points on [0, 1].  N <= 2 is not exact even
-/// at second order (N = 1 gives zero for a C shape); N >= 3 is.
+/// at second order (N = 1 gives zero for a C shape, N = 2 for an S shape: their
+/// nodes sit on the zeros of y'); N >= 3 is.  The relative error goes like
+/// slope^2 for N = 3, 4, slope^4 for N = 5, 6, slope^6 for N = 7, 8.
 template <int N>
 struct gauss_legendre {
   static_assert(N >= 1 && N <= 8, "gauss_legendre: N must be in 1..8");
 };
 
-/// Default rule: see docs/accuracy-cost.md for the measured error/cost table.
-using default_rule = gauss_legendre<3>;
+/// Default rule, chosen from the measured table in docs/accuracy-cost.md: relative
+/// error <= 2.1e-3 for slopes <= 0.1 rad (where beams damage and break), an
+/// overestimate, with no sqrt and no division.  The cubic Hermite shape is the
+/// small-slope Euler-Bernoulli deflection, itself accurate to O(slope^2) only, so
+/// integrating it more precisely adds digits the beam model does not have.
+/// gauss_legendre<5> (7.5e-7 at 0.1 rad) when the cubic's arc length is wanted.
+using default_rule = second_order;
 
 /// Customisation point: one specialisation per rule, with
 /// `template <class T> static T excess(const T& L, const end_slopes<T>&)`.
@@ -142,7 +149,7 @@ struct rule_traits<second_order> {
 
 template <int N>
 struct rule_traits<gauss_legendre<N>> {
-  static constexpr const char* name = "gauss_legendre";
+  static constexpr const char* name = "gauss_legendre";  // with points = N
   static constexpr int points = N;
   template <class T>
   static T excess(const T& L, const end_slopes<T>& s) {
