@@ -1,5 +1,6 @@
 // ns per evaluation of the per-beam damage kernels (pseudo modes, mixed mode,
-// damage law, closure), float and double, over varied inputs.
+// damage law, closure) and ns per beam of the whole per-beam update for every
+// effect combination and curvilinear rule, float and double, over varied inputs.
 //
 // Each benchmark iteration runs the kernel over a batch of pre-generated inputs
 // (random mixities, openings from zero to past the cut-off) so that neither
@@ -126,7 +127,97 @@ void BM_damage_chain(benchmark::State& state) {
   set_ns_per_eval(state);
 }
 
+// The whole per-beam update (paper 2.5) over a batch of beams in varied states:
+// about half elastic, half softening, none broken, so that the work per update
+// is the same at every iteration (the damage reached in the first pass is kept).
+template <class T>
+struct beam_batch {
+  std::vector<dbm::damaging_beam<T>> beams;
+  std::vector<dbm::element_state<T>> e1, e2;
+  beam_batch() {
+    using V = Eigen::Matrix<T, 3, 1>;
+    using Q = Eigen::Quaternion<T>;
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const auto params = dbm::make_damage_parameters(T(50), T(8e-5), T(8));
+    for (int i = 0; i < batch; ++i) {
+      const V axis = V(T(u(rng)), T(u(rng)), T(u(rng))).normalized();
+      const dbm::element_state<T> a{V(T(u(rng)), T(u(rng)), T(u(rng))) * T(0.03),
+                                    Q(Eigen::AngleAxis<T>(T(3 * u(rng)), axis))};
+      const dbm::element_state<T> b{a.position + T(3.6e-3) * axis,
+                                    Q(Eigen::AngleAxis<T>(T(3 * u(rng)), axis.unitOrthogonal()))};
+      beams.push_back(dbm::make_damaging_beam(0, 1, a, b, T(189.5e9), T(0.3), T(1.08e-3),
+                                              T(9.5e-6), params));
+      // Deform: elongation up to ~6 elastic limits (compression too), twist and bend.
+      const T de = beams.back().modes.delta_e_I;
+      dbm::element_state<T> bb = b;
+      bb.position += axis * (de * T(6 * u(rng) + 1.5));
+      bb.orientation = Q(Eigen::AngleAxis<T>(T(2e-4 * u(rng)), axis)) *
+                       Q(Eigen::AngleAxis<T>(T(2e-3 * u(rng)), axis.unitOrthogonal())) * b.orientation;
+      e1.push_back(a);
+      e2.push_back(bb);
+    }
+  }
+};
+
+template <class T>
+beam_batch<T>& beam_data() {
+  static beam_batch<T> d;
+  return d;
+}
+
+template <class T, class Model>
+void BM_update_beam(benchmark::State& state) {
+  auto& d = beam_data<T>();
+  auto beams = d.beams;
+  for (int i = 0; i < batch; ++i) dbm::update_beam<Model>(beams[i], d.e1[i], d.e2[i]);  // first pass
+  for (auto _ : state) {
+    for (int i = 0; i < batch; ++i) {
+      const auto r = dbm::update_beam<Model>(beams[i], d.e1[i], d.e2[i]);
+      benchmark::DoNotOptimize(r.loads);
+    }
+  }
+  int broken = 0, softening = 0;
+  for (const auto& b : beams) broken += b.damage.broken, softening += b.damage.one_minus_D < T(1);
+  state.counters["softening_share"] = double(softening) / batch;
+  state.counters["broken_share"] = double(broken) / batch;
+  state.counters["ns_per_beam"] = benchmark::Counter(
+      double(batch) * double(state.iterations()) * 1e-9,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+namespace fx = dbm::effect;
+template <unsigned E, class R = dbm::curvilinear::default_rule>
+using M = dbm::model<E, R>;
+
 }  // namespace
+
+// Every effect combination (default curvilinear rule), float and double.
+#define DBM_BENCH_MODEL(T, E)                                      \
+  BENCHMARK_TEMPLATE(BM_update_beam, T, M<E>)->Name("BM_update_beam<" #T ", " #E ">");
+#define DBM_BENCH_ALL_EFFECTS(T)                                                        \
+  DBM_BENCH_MODEL(T, fx::none)                                                          \
+  DBM_BENCH_MODEL(T, fx::damage)                                                        \
+  DBM_BENCH_MODEL(T, fx::damage | fx::mode_II)                                          \
+  DBM_BENCH_MODEL(T, fx::damage | fx::torsion)                                          \
+  DBM_BENCH_MODEL(T, fx::damage | fx::closure)                                          \
+  DBM_BENCH_MODEL(T, fx::damage | fx::mode_II | fx::torsion)                            \
+  DBM_BENCH_MODEL(T, fx::damage | fx::mode_II | fx::closure)                            \
+  DBM_BENCH_MODEL(T, fx::damage | fx::torsion | fx::closure)                            \
+  DBM_BENCH_MODEL(T, fx::all)
+DBM_BENCH_ALL_EFFECTS(float)
+DBM_BENCH_ALL_EFFECTS(double)
+
+// The full model with each curvilinear rule.
+#define DBM_BENCH_RULE(T, R)                                          \
+  BENCHMARK_TEMPLATE(BM_update_beam, T, M<fx::all, dbm::curvilinear::R>) \
+      ->Name("BM_update_beam<" #T ", all, " #R ">");
+#define DBM_BENCH_ALL_RULES(T)                                                           \
+  DBM_BENCH_RULE(T, second_order) DBM_BENCH_RULE(T, gauss_legendre<2>)                   \
+  DBM_BENCH_RULE(T, gauss_legendre<3>) DBM_BENCH_RULE(T, gauss_legendre<4>)              \
+  DBM_BENCH_RULE(T, gauss_legendre<5>) DBM_BENCH_RULE(T, gauss_legendre<8>)
+DBM_BENCH_ALL_RULES(float)
+DBM_BENCH_ALL_RULES(double)
 
 BENCHMARK_TEMPLATE(BM_pseudo_modes, float);
 BENCHMARK_TEMPLATE(BM_pseudo_modes, double);

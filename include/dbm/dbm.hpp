@@ -9,3 +9,5 @@
 #include <dbm/mixed_mode.hpp>
 #include <dbm/damage_law.hpp>
 #include <dbm/closure.hpp>
+#include <dbm/beam.hpp>
+#include <dbm/beam_update.hpp>

@@ -1,0 +1,95 @@
+// Single-beam mixed-mode check (paper 2.6, Fig. 5): one beam loaded to rupture
+// by an imposed elongation and torsion rotation in a fixed ratio, for beta from
+// 0 (pure tension) to infinity (pure torsion).
+//
+//   single_beam_mixed_mode [--out DIR] [--steps N] [--betas N] [--quick] [--float]
+//
+// Writes DIR/single_beam.csv (beta,Gf_mixed,Gf_I_part,Gf_II_part,W_dissipated,W_I,W_II;
+// J/m^2 of beam section; beta = inf written as inf) and DIR/summary.json.
+// scripts/plot_single_beam.py turns the CSV into single_beam.png.
+#include <dbm/verify/single_beam.hpp>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <vector>
+
+int main(int argc, char** argv) {
+  CLI::App app{"dbm single-beam mixed-mode check (paper 2.6, Fig. 5)"};
+  std::string out_dir = "results/single_beam";
+  dbm::verify::single_beam_setup setup;
+  int n_betas = 41;
+  bool quick = false, use_float = false;
+  app.add_option("--out", out_dir, "output directory")->capture_default_str();
+  app.add_option("--steps", setup.steps, "load increments to rupture")
+      ->capture_default_str()->check(CLI::Range(100, 100000000));
+  app.add_option("--betas", n_betas, "log-spaced beta values in [1e-3, 1e3], plus 0 and inf")
+      ->capture_default_str()->check(CLI::Range(2, 100000));
+  app.add_flag("--quick", quick, "fewer increments (2000) and betas (31): runs in well under a second");
+  app.add_flag("--float", use_float, "run the kernel in float instead of double");
+  CLI11_PARSE(app, argc, argv);
+  if (quick) setup.steps = 2000, n_betas = 31;
+
+  std::vector<double> betas{0.0};
+  for (int i = 0; i < n_betas; ++i) betas.push_back(std::pow(10.0, -3.0 + 6.0 * i / (n_betas - 1)));
+  betas.push_back(std::numeric_limits<double>::infinity());
+
+  const double area = 3.14159265358979323846 * setup.radius * setup.radius;
+  std::printf("single beam: L0 = %g m, radius = %g m, E0 = %g Pa, nu = %g, A = A_voronoi = %g m^2\n",
+              setup.L0, setup.radius, setup.E0, setup.nu, area);
+  std::printf("damage law: G_f,I = %g J/m^2, eps_e,I = %g, alpha = %g; %d increments, %s\n",
+              setup.G_f_I, setup.eps_e_I, setup.alpha, setup.steps, use_float ? "float" : "double");
+
+  const auto t0 = std::chrono::steady_clock::now();
+  std::filesystem::create_directories(out_dir);
+  const std::string csv_path = out_dir + "/single_beam.csv";
+  std::ofstream csv(csv_path);
+  csv << "beta,Gf_mixed,Gf_I_part,Gf_II_part,W_dissipated,W_I,W_II\n";
+  csv.precision(10);
+  double worst_vs_predicted = 0, worst_kernel = 0;
+  bool all_broke = true;
+  std::printf("%12s %10s %10s %10s %12s %10s %10s %9s\n", "beta", "Gf_mixed", "Gf_I", "Gf_II",
+              "W_diss", "W_I", "W_II", "W/Gf");
+  for (double beta : betas) {
+    const auto r = use_float ? dbm::verify::run_single_beam<float>(setup, beta)
+                             : dbm::verify::run_single_beam<double>(setup, beta);
+    all_broke = all_broke && r.broke;
+    worst_vs_predicted = std::max(worst_vs_predicted, std::abs(r.W_dissipated / r.W_predicted - 1));
+    worst_kernel = std::max(worst_kernel,
+                            std::abs((r.W_kernel_I + r.W_kernel_II) / r.W_dissipated - 1));
+    if (std::isinf(beta)) csv << "inf";
+    else csv << beta;
+    csv << ',' << r.Gf_mixed << ',' << r.Gf_I_part << ',' << r.Gf_II_part << ',' << r.W_dissipated
+        << ',' << r.W_I << ',' << r.W_II << '\n';
+    std::printf("%12.4g %10.4f %10.4f %10.4f %12.4f %10.4f %10.4f %9.4f\n", beta, r.Gf_mixed,
+                r.Gf_I_part, r.Gf_II_part, r.W_dissipated, r.W_I, r.W_II,
+                r.W_dissipated / r.Gf_mixed);
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  nlohmann::json summary = {
+      {"elements", 2},
+      {"beams", 1},
+      {"steps", setup.steps},
+      {"betas", betas.size()},
+      {"scalar", use_float ? "float" : "double"},
+      {"beam", {{"L0_m", setup.L0}, {"radius_m", setup.radius}, {"E0_Pa", setup.E0},
+                {"nu", setup.nu}, {"A_voronoi_m2", area}}},
+      {"damage", {{"G_f_I_J_m2", setup.G_f_I}, {"eps_e_I", setup.eps_e_I}, {"alpha", setup.alpha}}},
+      {"all_broke", all_broke},
+      {"max_rel_dev_W_vs_predicted", worst_vs_predicted},
+      {"max_rel_dev_kernel_vs_work", worst_kernel},
+      {"wall_s", wall}};
+  std::ofstream(out_dir + "/summary.json") << summary.dump(2) << '\n';
+  std::printf("max |W / W_predicted - 1| = %.3e, max |kernel / work - 1| = %.3e, all broke: %s\n",
+              worst_vs_predicted, worst_kernel, all_broke ? "yes" : "NO");
+  std::printf("wrote %s and %s/summary.json (%.2f s)\n", csv_path.c_str(), out_dir.c_str(), wall);
+  return all_broke ? 0 : 1;
+}

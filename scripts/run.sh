@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The main job: installs what is missing, builds, runs the verification
+# examples at their small default size, and says where the results are.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+jobs=$(nproc)
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DDBM_BUILD_TESTS=OFF -DDBM_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build build -j"$jobs"
+results=${DBM_RESULTS:-results}
+mkdir -p "$results"
+
+echo "== single beam in mixed mode (paper 2.6, Fig. 5)"
+build/examples/single_beam_mixed_mode --out "$results/single_beam"
+/usr/bin/python3 scripts/plot_single_beam.py "$results/single_beam/single_beam.csv" \
+  "$results/single_beam/single_beam.png"
+
+echo
+echo "Results (CSV, summary.json, PNG) are in $(cd "$results" && pwd)/:"
+for d in "$results"/*/; do echo "  $d"; done
