@@ -1,4 +1,5 @@
 find_package(doctest REQUIRED)
+find_package(OpenMP)
 
 # One executable per suite (parallel builds, readable ctest output), sharing
 # one doctest main.
@@ -13,6 +14,13 @@ foreach(src IN LISTS DBM_TEST_SOURCES)
   if(TARGET dbm::gsl)
     target_link_libraries(${name} PRIVATE dbm::gsl)
     target_compile_definitions(${name} PRIVATE DBM_TEST_HAVE_GSL=1)
+  endif()
+  if(TARGET dbm::specimen)
+    target_link_libraries(${name} PRIVATE dbm::specimen)
+    target_compile_definitions(${name} PRIVATE DBM_TEST_HAVE_SPECIMEN=1)
+  endif()
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(${name} PRIVATE OpenMP::OpenMP_CXX)
   endif()
   add_test(NAME ${name} COMMAND ${name})
 endforeach()

@@ -1,0 +1,467 @@
+// dbm — the reference lattice integrator (DESIGN.md section 9; paper 2.1).
+//
+// Velocity Verlet for translation and rotation of spherical-inertia elements
+// bonded by damaging beams (update_beam), with element groups under imposed
+// velocities, reactions, energies, optional local numerical damping and a 2D
+// (planar) scene.  Correct first: every example and benchmark of dbm runs on it,
+// but a DEM code embedding dbm keeps its own integrator and calls update_beam.
+//
+// One step (time t -> t + dt):
+//   1. kick:  v += dt/2 F/m,  w += dt/2 T/I                (forces of time t)
+//   2. imposed velocities v(t + dt/2) overwrite the prescribed degrees of freedom
+//   3. drift: x += dt v,  q = exp(dt w / 2) q, renormalised  (exact exponential)
+//   4. forces: every beam (parallel over beams, each writes its own slot), then
+//      per element the sum over its beam ends in a fixed order (parallel over
+//      elements): bit-identical for any number of threads, no atomics
+//   5. kick with the new forces; prescribed degrees of freedom again imposed
+// External work = the kinetic energy the supports' resets add (see impose()).
+// Angular velocities and torques are in the world frame; with spherical
+// inertia the rotational equation has no gyroscopic term.
+//
+// Units: any consistent system; velocities per time unit of that system.
+#pragma once
+
+#include <dbm/beam_update.hpp>
+#include <dbm/error.hpp>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace dbm {
+namespace lattice {
+
+/// Material of the beams (one for the whole lattice).
+struct material {
+  double E0;  ///< micro Young modulus E_mu
+  double nu;  ///< micro Poisson ratio nu_mu, in (-1, 0.5)
+  damage_parameters<double> damage;
+  shear_stiffness_form shear_form = shear_stiffness_form::euler_bernoulli;
+};
+
+/// Degrees of freedom of an element, world frame.
+enum class dof : int { x = 0, y = 1, z = 2, rx = 3, ry = 4, rz = 5 };
+
+/// Energies of the lattice (energy unit of the system).  balance() is zero for
+/// an exact integration: what went in (external work) is kinetic, stored,
+/// dissipated by damage or by numerical damping.
+struct energies {
+  double kinetic = 0, elastic = 0, dissipated = 0, damping = 0, external_work = 0;
+  double initial = 0;  ///< kinetic + elastic at construction
+  double balance() const { return kinetic + elastic + dissipated + damping - external_work - initial; }
+};
+
+template <class T>
+using vec3 = Eigen::Matrix<T, 3, 1>;
+
+/// The lattice and its integrator.  Model: the compile-time effects
+/// (dbm::model<Effects, Rule>; effect::damping and effect::planar act here).
+template <class T, class Model = model<>>
+class integrator {
+public:
+  using scalar = T;
+  using model_type = Model;
+
+  /// Builds elements and beams from a specimen (anything with position, mass,
+  /// inertia, radius and beams{i, j, A_voronoi, radius}, e.g.
+  /// dbm::lattice::specimen).  dt = dt_ratio * dt_crit.  Throws parameter_error
+  /// for an empty lattice, an element with no beam, dt_ratio outside (0, 1),
+  /// bad masses or inertias, and any invalid beam (snap-back included).
+  template <class Specimen>
+  integrator(const Specimen& s, const material& m, double dt_ratio = 0.1) {
+    const int n = static_cast<int>(s.position.size());
+    if (n < 2) throw parameter_error("elements", n, ">= 2", "is too small a lattice");
+    if (s.mass.size() != s.position.size() || s.inertia.size() != s.position.size())
+      throw parameter_error("mass/inertia size", double(s.mass.size()),
+                            "== number of elements (" + std::to_string(n) + ")");
+    detail::require_open_interval("dt_ratio", dt_ratio, 0.0, 1.0);
+    position_.resize(n);
+    velocity_.assign(n, vec3<T>::Zero());
+    omega_.assign(n, vec3<T>::Zero());
+    force_.assign(n, vec3<T>::Zero());
+    torque_.assign(n, vec3<T>::Zero());
+    orientation_.assign(n, Eigen::Quaternion<T>::Identity());
+    inv_mass_.resize(n);
+    inv_inertia_.resize(n);
+    mass_.resize(n);
+    inertia_.resize(n);
+    fixed_mask_.assign(n, 0);
+    for (int i = 0; i < n; ++i) {
+      detail::require_positive("mass", s.mass[i]);
+      detail::require_positive("inertia", s.inertia[i]);
+      position_[i] = s.position[i].template cast<T>();
+      mass_[i] = T(s.mass[i]);
+      inertia_[i] = T(s.inertia[i]);
+      inv_mass_[i] = T(1) / mass_[i];
+      inv_inertia_[i] = T(1) / inertia_[i];
+    }
+    const auto params = make_damage_parameters(T(m.damage.G_f_I), T(m.damage.eps_e_I),
+                                               T(m.damage.alpha));
+    beams_.reserve(s.beams.size());
+    std::vector<int> degree(n, 0);
+    for (const auto& b : s.beams) {
+      if (b.i < 0 || b.j < 0 || b.i >= n || b.j >= n || b.i == b.j)
+        throw parameter_error("beam element index", double(b.i == b.j ? b.i : std::max(b.i, b.j)),
+                              "distinct indices in [0, " + std::to_string(n - 1) + "]");
+      beams_.push_back(make_damaging_beam(b.i, b.j, state(b.i), state(b.j), T(m.E0), T(m.nu),
+                                          T(b.radius), T(b.A_voronoi), params, m.shear_form));
+      ++degree[b.i];
+      ++degree[b.j];
+    }
+    for (int i = 0; i < n; ++i)
+      if (degree[i] == 0)
+        throw parameter_error("element " + std::to_string(i) + " beams", 0.0, ">= 1",
+                              "has no beam (a free element would fly away)");
+    // Per element, its beam ends in increasing beam order: the fixed order of
+    // the gather (determinism does not depend on the thread count).
+    end_offset_.assign(n + 1, 0);
+    for (int i = 0; i < n; ++i) end_offset_[i + 1] = end_offset_[i] + degree[i];
+    ends_.resize(end_offset_[n]);
+    std::vector<int> fill(end_offset_.begin(), end_offset_.end() - 1);
+    for (int b = 0; b < beam_count(); ++b) {
+      ends_[fill[beams_[b].bond.i]++] = 2 * b;
+      ends_[fill[beams_[b].bond.j]++] = 2 * b + 1;
+    }
+    loads_.resize(beams_.size());
+    dt_crit_ = critical_time_step(m);
+    dt_ = T(dt_ratio) * dt_crit_;
+    compute_forces();
+    const energies e0 = energy();
+    initial_energy_ = e0.kinetic + e0.elastic;
+  }
+
+  // ---- boundary conditions ------------------------------------------------------
+
+  /// A named group of elements; returns its id.  Throws for an empty group or
+  /// an index out of range.
+  int add_group(std::string name, std::vector<int> elements) {
+    if (elements.empty())
+      throw parameter_error("group '" + name + "' size", 0.0, ">= 1", "has no element");
+    for (int e : elements)
+      if (e < 0 || e >= element_count())
+        throw parameter_error("group '" + name + "' element", e,
+                              "[0, " + std::to_string(element_count() - 1) + "]");
+    groups_.push_back(group{std::move(name), std::move(elements), {}, {}, {}});
+    return static_cast<int>(groups_.size()) - 1;
+  }
+
+  /// Impose the velocity v(t) on one degree of freedom of every element of group
+  /// g (evaluated once per step at mid-step).  A later call for the same
+  /// degree of freedom of an element replaces the earlier one.
+  void impose_velocity(int g, dof d, std::function<double(double)> v) {
+    check_group(g);
+    auto& gr = groups_[g];
+    gr.velocity[static_cast<int>(d)] = std::move(v);
+    for (int e : gr.elements) {
+      prescribed_.erase(std::remove_if(prescribed_.begin(), prescribed_.end(),
+                                       [&](const prescribed_dof& p) {
+                                         return p.element == e && p.d == static_cast<int>(d);
+                                       }),
+                        prescribed_.end());
+      prescribed_.push_back({e, static_cast<int>(d), g});
+      fixed_mask_[e] |= static_cast<unsigned char>(1u << static_cast<int>(d));
+    }
+    std::sort(prescribed_.begin(), prescribed_.end(), [](const auto& a, const auto& b) {
+      return a.element != b.element ? a.element < b.element : a.d < b.d;
+    });
+  }
+  void impose_velocity(int g, dof d, double v) {
+    impose_velocity(g, d, [v](double) { return v; });
+  }
+  /// Clamp: zero velocity on all six degrees of freedom.
+  void clamp(int g) {
+    for (int d = 0; d < 6; ++d) impose_velocity(g, static_cast<dof>(d), 0.0);
+  }
+  /// Local (Cundall) damping coefficient c in [0, 1): each free component of the
+  /// force is reduced by c |F| in the direction of the velocity.  Only with
+  /// effect::damping in the model.
+  void set_damping(double c) {
+    static_assert(Model::damping, "set_damping needs dbm::effect::damping in the model");
+    if (!(c >= 0.0 && c < 1.0)) throw parameter_error("damping", c, "[0, 1)");
+    damping_ = T(c);
+  }
+
+  // ---- time stepping --------------------------------------------------------------
+
+  void step() {
+    const T h = T(0.5) * dt_;
+    const double t_mid = time_ + 0.5 * double(dt_);
+    evaluate_group_velocities(t_mid);
+    kick(h);
+    impose();
+    const int n = element_count();
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      position_[i] += dt_ * velocity_[i];
+      orientation_[i] = rotation_increment(omega_[i]) * orientation_[i];
+      orientation_[i].normalize();
+    }
+    for (auto& gr : groups_)
+      for (int d = 0; d < 6; ++d)
+        if (gr.velocity[d]) gr.displacement[d] += double(dt_) * gr.current[d];
+    compute_forces();
+    kick(h);
+    impose();
+    time_ += double(dt_);
+    ++steps_;
+  }
+
+  void run(long n) {
+    for (long k = 0; k < n; ++k) step();
+  }
+
+  // ---- measurements --------------------------------------------------------------
+
+  /// Force (first three) and moment about the origin (last three) that the
+  /// supports apply to group g, i.e. minus the beams' loads on its elements.
+  Eigen::Matrix<double, 6, 1> reaction(int g) const {
+    check_group(g);
+    Eigen::Matrix<double, 6, 1> r = Eigen::Matrix<double, 6, 1>::Zero();
+    for (int e : groups_[g].elements) {
+      const vec3<double> F = -force_[e].template cast<double>();
+      r.template head<3>() += F;
+      r.template tail<3>() +=
+          -torque_[e].template cast<double>() + position_[e].template cast<double>().cross(F);
+    }
+    return r;
+  }
+
+  /// Imposed displacement (or rotation) of group g along d since the start.
+  double imposed_displacement(int g, dof d) const {
+    check_group(g);
+    return groups_[g].displacement[static_cast<int>(d)];
+  }
+
+  energies energy() const {
+    energies e;
+    const int n = element_count(), nb = beam_count();
+    double kin = 0, el = 0, dis = 0;
+    for (int i = 0; i < n; ++i)
+      kin += 0.5 * (double(mass_[i]) * velocity_[i].template cast<double>().squaredNorm() +
+                    double(inertia_[i]) * omega_[i].template cast<double>().squaredNorm());
+    for (int b = 0; b < nb; ++b) {
+      const auto& beam = beams_[b];
+      el += double(stored_energy<Model>(beam, state(beam.bond.i), state(beam.bond.j)));
+      dis += double(beam.dissipated_I) + double(beam.dissipated_II);
+    }
+    e.kinetic = kin;
+    e.elastic = el;
+    e.dissipated = dis;
+    e.damping = damping_work_;
+    e.external_work = external_work_;
+    e.initial = initial_energy_;
+    return e;
+  }
+
+  int element_count() const { return static_cast<int>(position_.size()); }
+  int beam_count() const { return static_cast<int>(beams_.size()); }
+  int group_count() const { return static_cast<int>(groups_.size()); }
+  const std::string& group_name(int g) const { return groups_.at(g).name; }
+  const std::vector<int>& group_elements(int g) const { return groups_.at(g).elements; }
+  double time() const { return time_; }
+  long steps() const { return steps_; }
+  T dt() const { return dt_; }
+  T dt_crit() const { return dt_crit_; }
+  int broken_count() const {
+    int k = 0;
+    for (const auto& b : beams_) k += b.damage.broken;
+    return k;
+  }
+
+  const std::vector<damaging_beam<T>>& beams() const { return beams_; }
+  const std::vector<vec3<T>>& positions() const { return position_; }
+  const std::vector<vec3<T>>& velocities() const { return velocity_; }
+  const std::vector<Eigen::Quaternion<T>>& orientations() const { return orientation_; }
+  const std::vector<vec3<T>>& forces() const { return force_; }
+  const std::vector<vec3<T>>& torques() const { return torque_; }
+  const std::vector<T>& masses() const { return mass_; }
+
+  /// Rigidly move the whole lattice (tests, set-up): x -> R x + c, q -> R q,
+  /// velocities rotated; forces recomputed (beam damage may change only if the
+  /// motion is not rigid).
+  void transform(const Eigen::Quaternion<T>& R, const vec3<T>& c) {
+    for (int i = 0; i < element_count(); ++i) {
+      position_[i] = R * position_[i] + c;
+      orientation_[i] = R * orientation_[i];
+      velocity_[i] = R * velocity_[i];
+      omega_[i] = R * omega_[i];
+    }
+    compute_forces();
+  }
+  /// Set an element's velocity and angular velocity (tests, initial conditions).
+  /// The kinetic energy this injects counts as external work.
+  void set_velocity(int i, const vec3<T>& v, const vec3<T>& w) {
+    external_work_ += kinetic_change(i, v, w);
+    velocity_.at(i) = v;
+    omega_.at(i) = w;
+  }
+
+private:
+  struct group {
+    std::string name;
+    std::vector<int> elements;
+    std::array<std::function<double(double)>, 6> velocity;  ///< empty: not imposed
+    std::array<double, 6> current{};       ///< velocity of the current step
+    std::array<double, 6> displacement{};  ///< integral of the imposed velocity
+  };
+  /// One imposed degree of freedom of one element (the latest group wins).
+  struct prescribed_dof {
+    int element, d, group;
+  };
+
+  element_state<T> state(int i) const { return {position_[i], orientation_[i]}; }
+
+  void check_group(int g) const {
+    if (g < 0 || g >= group_count())
+      throw parameter_error("group", g, "[0, " + std::to_string(group_count() - 1) + "]");
+  }
+
+  void evaluate_group_velocities(double t) {
+    for (auto& gr : groups_)
+      for (int d = 0; d < 6; ++d)
+        if (gr.velocity[d]) gr.current[d] = gr.velocity[d](t);
+  }
+
+  /// exp(dt w / 2) as a unit quaternion: rotation by |w| dt about w.
+  Eigen::Quaternion<T> rotation_increment(const vec3<T>& w) const {
+    using std::cos;
+    using std::sin;
+    using std::sqrt;
+    const T n2 = w.squaredNorm();
+    const T n = sqrt(n2);
+    const T half = T(0.5) * dt_ * n;
+    // sin(half) / n = dt/2 sinc(half); the series below 1e-4 avoids 0/0 and is
+    // exact to rounding there (next term half^4 / 120).
+    const T s = half > T(1e-4) ? T(sin(half) / n) : T(T(0.5) * dt_ * (T(1) - half * half / T(6)));
+    return Eigen::Quaternion<T>(cos(half), s * w.x(), s * w.y(), s * w.z());
+  }
+
+  void kick(T h) {
+    const int n = element_count();
+    double damping_power = 0;
+#pragma omp parallel for schedule(static) reduction(+ : damping_power)
+    for (int i = 0; i < n; ++i) {
+      vec3<T> F = force_[i], M = torque_[i];
+      if constexpr (Model::damping) {
+        // Cundall's local damping: F_k -= c |F_k| sign(v_k), per free component.
+        const unsigned fixed = fixed_mask_[i];
+        for (int k = 0; k < 3; ++k) {
+          if (fixed & (1u << k)) F[k] = T(0);
+          if (fixed & (8u << k)) M[k] = T(0);
+          const T dF = damping_ * std::abs(F[k]) * sign(velocity_[i][k]);
+          const T dM = damping_ * std::abs(M[k]) * sign(omega_[i][k]);
+          F[k] -= dF;
+          M[k] -= dM;
+          damping_power += double(dF) * double(velocity_[i][k]) + double(dM) * double(omega_[i][k]);
+        }
+      }
+      velocity_[i] += (h * inv_mass_[i]) * F;
+      omega_[i] += (h * inv_inertia_[i]) * M;
+      if constexpr (Model::planar) {
+        // The plate lies in the y-z plane: no x motion, rotation about x only.
+        velocity_[i].x() = T(0);
+        omega_[i].y() = T(0);
+        omega_[i].z() = T(0);
+      }
+    }
+    damping_work_ += damping_power * double(h);
+  }
+
+  static T sign(T v) { return v > T(0) ? T(1) : (v < T(0) ? T(-1) : T(0)); }
+
+  /// Overwrite the prescribed degrees of freedom.  The kinetic energy this
+  /// changes is the work of the supports: over a step the two resets undo the
+  /// kicks h F / m of the beams' force F, i.e. -F v dt, the support's force
+  /// times its displacement (plus the O(dt^2) kinetic energy of the kicks); an
+  /// impulsive start or a jump of v(t) is counted the same way.
+  void impose() {
+    for (const auto& p : prescribed_) {
+      const T v = T(groups_[p.group].current[p.d]);
+      T& slot = p.d < 3 ? velocity_[p.element][p.d] : omega_[p.element][p.d - 3];
+      const double m = p.d < 3 ? double(mass_[p.element]) : double(inertia_[p.element]);
+      external_work_ += 0.5 * m * (double(v) * double(v) - double(slot) * double(slot));
+      slot = v;
+    }
+  }
+
+  double kinetic_change(int i, const vec3<T>& v, const vec3<T>& w) const {
+    return 0.5 * (double(mass_.at(i)) * (v.template cast<double>().squaredNorm() -
+                                        velocity_[i].template cast<double>().squaredNorm()) +
+                  double(inertia_[i]) * (w.template cast<double>().squaredNorm() -
+                                         omega_[i].template cast<double>().squaredNorm()));
+  }
+
+  void compute_forces() {
+    const int nb = beam_count(), n = element_count();
+#pragma omp parallel for schedule(static)
+    for (int b = 0; b < nb; ++b) {
+      auto& beam = beams_[b];
+      loads_[b] = update_beam<Model>(beam, state(beam.bond.i), state(beam.bond.j)).loads;
+    }
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+      vec3<T> F = vec3<T>::Zero(), M = vec3<T>::Zero();
+      for (int k = end_offset_[i]; k < end_offset_[i + 1]; ++k) {
+        const int b = ends_[k] >> 1;
+        if (ends_[k] & 1) F += loads_[b].force_2, M += loads_[b].moment_2;
+        else F += loads_[b].force_1, M += loads_[b].moment_1;
+      }
+      force_[i] = F;
+      torque_[i] = M;
+    }
+  }
+
+  /// Upper bound of the highest angular frequency of the linearised lattice by
+  /// Gershgorin's theorem on M^-1/2 K M^-1/2, every beam's axial, shear,
+  /// bending, coupling and torsion stiffness added to every row of its two
+  /// elements whatever its direction (so never optimistic).  Velocity Verlet is
+  /// stable for dt < 2 / omega_max.  With closure, a contact pair can be as
+  /// stiff as E0 A_voronoi / L0.
+  T critical_time_step(const material& m) const {
+    const int n = element_count();
+    std::vector<double> row_t(n, 0.0), row_r(n, 0.0);
+    const double G = m.E0 / (2 * (1 + m.nu));
+    for (const auto& b : beams_) {
+      const auto& p = b.bond.props;
+      const double L = double(p.L0), r = double(p.radius), pi = 3.14159265358979323846;
+      const double A = pi * r * r, I = pi * r * r * r * r / 4, J = 2 * I;
+      const double A_axial = Model::closure ? std::max(A, double(b.A_voronoi)) : A;
+      const double k_t = m.E0 * A_axial / L + 12 * m.E0 * I / (L * L * L);
+      const double k_c = 6 * m.E0 * I / (L * L);
+      const double k_rr = 4 * m.E0 * I / L + G * J / L, k_rr2 = 2 * m.E0 * I / L + G * J / L;
+      const int i = b.bond.i, j = b.bond.j;
+      const double mi = double(mass_[i]), mj = double(mass_[j]);
+      const double Ii = double(inertia_[i]), Ij = double(inertia_[j]);
+      row_t[i] += k_t / mi + k_t / std::sqrt(mi * mj) + k_c / std::sqrt(mi * Ii) + k_c / std::sqrt(mi * Ij);
+      row_t[j] += k_t / mj + k_t / std::sqrt(mi * mj) + k_c / std::sqrt(mj * Ij) + k_c / std::sqrt(mj * Ii);
+      row_r[i] += k_rr / Ii + k_rr2 / std::sqrt(Ii * Ij) + k_c / std::sqrt(Ii * mi) + k_c / std::sqrt(Ii * mj);
+      row_r[j] += k_rr / Ij + k_rr2 / std::sqrt(Ii * Ij) + k_c / std::sqrt(Ij * mj) + k_c / std::sqrt(Ij * mi);
+    }
+    double lambda = 0;
+    for (int i = 0; i < n; ++i) lambda = std::max({lambda, row_t[i], row_r[i]});
+    return T(2.0 / std::sqrt(lambda));
+  }
+
+  std::vector<vec3<T>> position_, velocity_, omega_, force_, torque_;
+  std::vector<Eigen::Quaternion<T>> orientation_;
+  std::vector<T> mass_, inertia_, inv_mass_, inv_inertia_;
+  std::vector<damaging_beam<T>> beams_;
+  std::vector<beam_end_loads<T>> loads_;
+  std::vector<int> end_offset_, ends_;
+  std::vector<group> groups_;
+  std::vector<prescribed_dof> prescribed_;
+  std::vector<unsigned char> fixed_mask_;  ///< per element, bit d: degree of freedom d imposed
+  T dt_{0}, dt_crit_{0}, damping_{0};
+  double time_ = 0, external_work_ = 0, damping_work_ = 0, initial_energy_ = 0;
+  long steps_ = 0;
+};
+
+}  // namespace lattice
+}  // namespace dbm

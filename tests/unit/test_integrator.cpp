@@ -1,0 +1,246 @@
+// The reference lattice integrator (DESIGN 9): rigid motion, energy
+// conservation and balance, time-step limits, boundary conditions, damping,
+// planar scenes, determinism across thread counts, bad input.
+#include <dbm/lattice/integrator.hpp>
+
+#include "grid_lattice.hpp"
+#include "support.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include <random>
+
+namespace {
+
+using dbm::lattice::dof;
+namespace fx = dbm::effect;
+
+dbm::lattice::material concrete() {
+  return {30e9, 0.2, dbm::make_damage_parameters(60.0, 1e-4, 5.0)};
+}
+
+template <class T, class M>
+double max_force(const dbm::lattice::integrator<T, M>& lat) {
+  double f = 0;
+  for (const auto& F : lat.forces()) f = std::max(f, double(F.norm()));
+  return f;
+}
+
+// Bottom layer clamped, top layer pulled along z at speed v.
+template <class L>
+std::pair<int, int> tension(L& lat, const dbm_test::grid_lattice& g, double v) {
+  std::vector<int> bottom, top;
+  for (int y = 0; y < g.ny; ++y)
+    for (int x = 0; x < g.nx; ++x) {
+      bottom.push_back(g.index(x, y, 0));
+      top.push_back(g.index(x, y, g.nz - 1));
+    }
+  const int b = lat.add_group("bottom", bottom), t = lat.add_group("top", top);
+  lat.clamp(b);
+  lat.impose_velocity(t, dof::z, v);
+  return {b, t};
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("rigid motion of the whole specimen: no force, no damage", T, float, double) {
+  const dbm_test::grid_lattice g(4, 4, 4);
+  dbm::lattice::integrator<T> lat(g, concrete());
+  const Eigen::Quaternion<T> R(Eigen::AngleAxis<T>(T(2.7), dbm::lattice::vec3<T>(1, -2, 0.5).normalized()));
+  lat.transform(R, dbm::lattice::vec3<T>(T(0.01), T(-0.02), T(0.03)));
+  const dbm::lattice::vec3<T> v(T(0.3), T(-0.1), T(0.2));
+  for (int i = 0; i < lat.element_count(); ++i) lat.set_velocity(i, v, dbm::lattice::vec3<T>::Zero());
+  lat.run(2000);
+  // What remains is rounding: positions of magnitude |x| carry eps |x|, a strain
+  // error eps |x| / h on beams of length h.
+  double x_max = 0;
+  for (const auto& x : lat.positions()) x_max = std::max(x_max, double(x.norm()));
+  const double EA = 30e9 * 3.14159 * 0.3e-3 * 0.3e-3;
+  const double eps = std::numeric_limits<T>::epsilon();
+  const double F_bound = 16 * eps * (1 + x_max / g.h) * EA;
+  CHECK(max_force(lat) <= F_bound);
+  for (const auto& b : lat.beams()) REQUIRE(b.damage.one_minus_D == T(1));
+  // Every element kept the common velocity, up to what those forces integrate to.
+  // (In float that rounding, 6e-8 of 5 cm against 1 mm beams, is a strain of 3e-6:
+  // its accelerations are large, random, and do not bound the velocity usefully.)
+  if constexpr (std::is_same_v<T, double>) {
+    const double dv_bound = 6 * F_bound / g.mass[0] * lat.time();  // 6 beams at most
+    for (const auto& vi : lat.velocities()) CHECK(double((vi - v).norm()) <= dv_bound);
+    CHECK(dv_bound < 1e-3 * double(v.norm()));  // the bound is meaningful
+  }
+}
+
+TEST_CASE("elastic energy is conserved without damping over 1e5 steps") {
+  const dbm_test::grid_lattice g(4, 4, 4);
+  dbm::lattice::integrator<double, dbm::model<fx::none>> lat(g, concrete(), 0.1);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0, 1);
+  // Random initial velocities of ~1 mm/s: strains of order 1e-6.
+  for (int i = 0; i < lat.element_count(); ++i)
+    lat.set_velocity(i, Eigen::Vector3d(n(rng), n(rng), n(rng)) * 1e-3,
+                     Eigen::Vector3d(n(rng), n(rng), n(rng)) * 1.0);
+  const double E0 = lat.energy().kinetic;
+  double worst = 0, worst_first = 0;
+  for (int k = 0; k < 100; ++k) {
+    lat.run(1000);
+    const auto e = lat.energy();
+    const double err = std::abs(e.kinetic + e.elastic - E0) / E0;
+    worst = std::max(worst, err);
+    if (k < 10) worst_first = worst;
+  }
+  MESSAGE("max relative energy error at dt = 0.1 dt_crit: " << worst_first
+          << " over the first 1e4 steps, " << worst << " over 1e5 steps");
+  // Velocity Verlet is symplectic: the energy error oscillates at O(dt^2) without
+  // drift.  Measured 7.3e-4 over the first 1e4 steps and 8.7e-4 over 1e5 steps
+  // (no growth); the bound leaves a factor 2.3.
+  CHECK(worst < 2e-3);
+  CHECK(worst < 1.5 * worst_first + 1e-6);  // no drift
+  CHECK(lat.energy().kinetic > 0.1 * E0);  // the energy keeps moving between forms
+}
+
+TEST_CASE("dt_crit is a safe bound: stable at 0.95 dt_crit") {
+  const dbm_test::grid_lattice g(3, 3, 3);
+  dbm::lattice::integrator<double, dbm::model<fx::none>> lat(g, concrete(), 0.95);
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> n(0, 1);
+  for (int i = 0; i < lat.element_count(); ++i)
+    lat.set_velocity(i, Eigen::Vector3d(n(rng), n(rng), n(rng)) * 1e-3,
+                     Eigen::Vector3d(n(rng), n(rng), n(rng)));
+  const double E0 = lat.energy().kinetic;
+  lat.run(20000);
+  const auto e = lat.energy();
+  CHECK(std::isfinite(e.kinetic));
+  CHECK(e.kinetic + e.elastic < 2 * E0);
+  MESSAGE("dt_crit = " << lat.dt_crit() << " s");
+}
+
+template <class T>
+dbm::lattice::energies tension_to_rupture(double dt_ratio, double* peak = nullptr) {
+  const dbm_test::grid_lattice g(3, 3, 6);
+  dbm::lattice::integrator<T> lat(g, concrete(), dt_ratio);
+  const auto [bottom, top] = tension(lat, g, 2.0);  // 2 m/s: breaks in ~1000 steps
+  double p = 0;
+  while (lat.broken_count() < 9 && lat.steps() < 200000) {
+    lat.run(50);
+    p = std::max(p, lat.reaction(top)[2]);
+  }
+  REQUIRE(lat.broken_count() >= 9);
+  DBM_CHECK_CLOSE(lat.imposed_displacement(top, dof::z), 2.0 * lat.time(), 1e-5, 0);
+  CHECK(lat.imposed_displacement(bottom, dof::z) == 0);
+  if (peak) *peak = p;
+  return lat.energy();
+}
+
+TEST_CASE_TEMPLATE("tension to rupture: energy balance with damage", T, float, double) {
+  double peak = 0;
+  const auto e = tension_to_rupture<T>(0.1, &peak);
+  CAPTURE(e.kinetic);
+  CAPTURE(e.elastic);
+  CAPTURE(e.dissipated);
+  CAPTURE(e.external_work);
+  CHECK(peak > 0);
+  CHECK(e.dissipated > 0.3 * e.external_work);
+  // The residual is first order in dt: damage changes the forces within a step,
+  // which Verlet's kicks see half before and half after.  Measured 6.9e-3 (double)
+  // and 9.0e-3 (float) of the work at dt = 0.1 dt_crit.
+  CHECK(std::abs(e.balance()) <= 1.5e-2 * e.external_work);
+}
+
+TEST_CASE("the energy residual of a damaging run is first order in dt") {
+  const auto coarse = tension_to_rupture<double>(0.1), fine = tension_to_rupture<double>(0.05);
+  const double rc = std::abs(coarse.balance()) / coarse.external_work;
+  const double rf = std::abs(fine.balance()) / fine.external_work;
+  CAPTURE(rc);
+  CAPTURE(rf);
+  CHECK(rc / rf > 1.6);  // measured 2.03
+}
+
+TEST_CASE("numerical damping removes kinetic energy and is accounted for") {
+  const dbm_test::grid_lattice g(4, 4, 4);
+  using M = dbm::model<fx::none | fx::damping>;
+  dbm::lattice::integrator<double, M> lat(g, concrete());
+  lat.set_damping(0.3);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0, 1);
+  for (int i = 0; i < lat.element_count(); ++i)
+    lat.set_velocity(i, Eigen::Vector3d(n(rng), n(rng), n(rng)) * 1e-3, Eigen::Vector3d::Zero());
+  const double E0 = lat.energy().kinetic;
+  lat.run(5000);
+  const auto e = lat.energy();
+  CHECK(e.kinetic + e.elastic < 0.1 * E0);
+  CHECK(e.damping > 0.9 * E0);
+  CHECK(std::abs(e.balance()) <= 0.02 * E0);
+  CHECK_THROWS_AS(lat.set_damping(1.0), dbm::parameter_error);
+  CHECK_THROWS_AS(lat.set_damping(-0.1), dbm::parameter_error);
+}
+
+TEST_CASE("a planar scene never moves out of its plane") {
+  const dbm_test::grid_lattice g(1, 5, 5);  // one layer in the y-z plane
+  dbm::lattice::integrator<double, dbm::model<fx::all | fx::planar>> lat(g, concrete());
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> n(0, 1);
+  for (int i = 0; i < lat.element_count(); ++i)
+    lat.set_velocity(i, Eigen::Vector3d(n(rng), n(rng), n(rng)) * 1e-3,
+                     Eigen::Vector3d(n(rng), n(rng), n(rng)));
+  lat.run(3000);
+  for (int i = 0; i < lat.element_count(); ++i) {
+    CHECK(lat.positions()[i].x() == g.position[i].x());
+    const auto& q = lat.orientations()[i];
+    // Rotation about x only: the quaternion's y and z parts stay zero.
+    CHECK(q.y() == 0.0);
+    CHECK(q.z() == 0.0);
+  }
+}
+
+TEST_CASE("determinism: bit-identical for 1 and 2 threads and from run to run") {
+  const dbm_test::grid_lattice g(4, 4, 8);
+  auto run = [&](int threads) {
+#ifdef _OPENMP
+    omp_set_num_threads(threads);
+#else
+    (void)threads;
+#endif
+    dbm::lattice::integrator<double> lat(g, concrete());
+    tension(lat, g, 2.0);
+    lat.run(3000);
+    return std::make_pair(lat.positions(), lat.reaction(1));
+  };
+  const auto a = run(1), b = run(2), c = run(2);
+#ifndef _OPENMP
+  MESSAGE("built without OpenMP: thread counts not exercised");
+#endif
+  REQUIRE(a.first.size() == b.first.size());
+  for (size_t i = 0; i < a.first.size(); ++i) {
+    REQUIRE(a.first[i] == b.first[i]);
+    REQUIRE(b.first[i] == c.first[i]);
+  }
+  CHECK(a.second == b.second);
+}
+
+TEST_CASE("bad input: clear errors") {
+  const dbm_test::grid_lattice g(3, 3, 3);
+  CHECK_THROWS_AS(dbm::lattice::integrator<double>(g, concrete(), 0.0), dbm::parameter_error);
+  CHECK_THROWS_AS(dbm::lattice::integrator<double>(g, concrete(), 1.0), dbm::parameter_error);
+  CHECK_THROWS_AS(dbm::lattice::integrator<double>(g, concrete(), -0.5), dbm::parameter_error);
+  dbm_test::grid_lattice empty(1, 1, 1);
+  CHECK_THROWS_AS(dbm::lattice::integrator<double>(empty, concrete()), dbm::parameter_error);
+  dbm_test::grid_lattice lonely = g;
+  lonely.beams.erase(std::remove_if(lonely.beams.begin(), lonely.beams.end(),
+                                    [](const auto& b) { return b.i == 0 || b.j == 0; }),
+                     lonely.beams.end());
+  try {
+    dbm::lattice::integrator<double> lat(lonely, concrete());
+    FAIL("an element without beam was accepted");
+  } catch (const dbm::parameter_error& e) {
+    CHECK(std::string(e.what()).find("element 0") != std::string::npos);
+  }
+  dbm::lattice::integrator<double> lat(g, concrete());
+  CHECK_THROWS_AS(lat.add_group("nothing", {}), dbm::parameter_error);
+  CHECK_THROWS_AS(lat.add_group("outside", {0, 27}), dbm::parameter_error);
+  CHECK_THROWS_AS(lat.reaction(5), dbm::parameter_error);
+  auto bad_material = concrete();
+  bad_material.damage = dbm::damage_parameters<double>{0.01, 1e-4, 5.0};  // snaps back
+  CHECK_THROWS_AS(dbm::lattice::integrator<double>(g, bad_material), dbm::parameter_error);
+}
