@@ -203,8 +203,12 @@ TEST_CASE("determinism: bit-identical for 1 and 2 threads and from run to run") 
     (void)threads;
 #endif
     dbm::lattice::integrator<double> lat(g, concrete());
+    lat.set_parallel_threshold(0);  // a small lattice, but run every loop in parallel
     tension(lat, g, 2.0);
-    lat.run(3000);
+    lat.run(1500);
+    int damaged = 0;
+    for (const auto& b : lat.beams()) damaged += b.damage.one_minus_D < 1.0;
+    REQUIRE(damaged > 0);  // damage is part of what must agree
     return std::make_pair(lat.positions(), lat.reaction(1));
   };
   const auto a = run(1), b = run(2), c = run(2);

@@ -81,7 +81,7 @@ public:
     if (s.mass.size() != s.position.size() || s.inertia.size() != s.position.size())
       throw parameter_error("mass/inertia size", double(s.mass.size()),
                             "== number of elements (" + std::to_string(n) + ")");
-    detail::require_open_interval("dt_ratio", dt_ratio, 0.0, 1.0);
+    dbm::detail::require_open_interval("dt_ratio", dt_ratio, 0.0, 1.0);
     position_.resize(n);
     velocity_.assign(n, vec3<T>::Zero());
     omega_.assign(n, vec3<T>::Zero());
@@ -94,8 +94,8 @@ public:
     inertia_.resize(n);
     fixed_mask_.assign(n, 0);
     for (int i = 0; i < n; ++i) {
-      detail::require_positive("mass", s.mass[i]);
-      detail::require_positive("inertia", s.inertia[i]);
+      dbm::detail::require_positive("mass", s.mass[i]);
+      dbm::detail::require_positive("inertia", s.inertia[i]);
       position_[i] = s.position[i].template cast<T>();
       mass_[i] = T(s.mass[i]);
       inertia_[i] = T(s.inertia[i]);
@@ -197,7 +197,7 @@ public:
     kick(h);
     impose();
     const int n = element_count();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold_)
     for (int i = 0; i < n; ++i) {
       position_[i] += dt_ * velocity_[i];
       orientation_[i] = rotation_increment(omega_[i]) * orientation_[i];
@@ -295,6 +295,10 @@ public:
     }
     compute_forces();
   }
+  /// Loops shorter than this run on one thread: for small lattices the cost of
+  /// waking the threads exceeds the work.  Results do not depend on it.
+  void set_parallel_threshold(int n) { parallel_threshold_ = std::max(0, n); }
+
   /// Set an element's velocity and angular velocity (tests, initial conditions).
   /// The kinetic energy this injects counts as external work.
   void set_velocity(int i, const vec3<T>& v, const vec3<T>& w) {
@@ -346,7 +350,7 @@ private:
   void kick(T h) {
     const int n = element_count();
     double damping_power = 0;
-#pragma omp parallel for schedule(static) reduction(+ : damping_power)
+#pragma omp parallel for schedule(static) reduction(+ : damping_power) if (n >= parallel_threshold_)
     for (int i = 0; i < n; ++i) {
       vec3<T> F = force_[i], M = torque_[i];
       if constexpr (Model::damping) {
@@ -400,12 +404,12 @@ private:
 
   void compute_forces() {
     const int nb = beam_count(), n = element_count();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb >= parallel_threshold_)
     for (int b = 0; b < nb; ++b) {
       auto& beam = beams_[b];
       loads_[b] = update_beam<Model>(beam, state(beam.bond.i), state(beam.bond.j)).loads;
     }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold_)
     for (int i = 0; i < n; ++i) {
       vec3<T> F = vec3<T>::Zero(), M = vec3<T>::Zero();
       for (int k = end_offset_[i]; k < end_offset_[i + 1]; ++k) {
@@ -461,6 +465,7 @@ private:
   T dt_{0}, dt_crit_{0}, damping_{0};
   double time_ = 0, external_work_ = 0, damping_work_ = 0, initial_energy_ = 0;
   long steps_ = 0;
+  int parallel_threshold_ = 2048;
 };
 
 }  // namespace lattice
