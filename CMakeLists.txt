@@ -35,6 +35,18 @@ if(GSL_FOUND)
   target_link_libraries(dbm_gsl INTERFACE dbm GSL::gsl)
 endif()
 
+# ---- dbm::specimen: the lattice specimen builder (needs voro++) ---------------
+# voro++ ships no CMake config nor pkg-config file: cmake/FindVoro++.cmake finds
+# it (and is installed with the package config, which re-finds it).
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+find_package(Voro++ QUIET)
+if(Voro++_FOUND)
+  add_library(dbm_specimen INTERFACE)
+  add_library(dbm::specimen ALIAS dbm_specimen)
+  set_target_properties(dbm_specimen PROPERTIES EXPORT_NAME specimen)
+  target_link_libraries(dbm_specimen INTERFACE dbm voro++::voro++)
+endif()
+
 if(DBM_INSTALL)
   include(CMakePackageConfigHelpers)
   set(DBM_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/dbm)  # header-only: arch independent
@@ -44,6 +56,11 @@ if(DBM_INSTALL)
   if(GSL_FOUND)
     install(TARGETS dbm_gsl EXPORT dbmGslTargets)
     install(EXPORT dbmGslTargets NAMESPACE dbm:: DESTINATION ${DBM_CMAKE_DIR})
+  endif()
+  if(Voro++_FOUND)
+    install(TARGETS dbm_specimen EXPORT dbmSpecimenTargets)
+    install(EXPORT dbmSpecimenTargets NAMESPACE dbm:: DESTINATION ${DBM_CMAKE_DIR})
+    install(FILES cmake/FindVoro++.cmake DESTINATION ${DBM_CMAKE_DIR})
   endif()
   configure_package_config_file(cmake/dbmConfig.cmake.in
     ${CMAKE_CURRENT_BINARY_DIR}/dbmConfig.cmake INSTALL_DESTINATION ${DBM_CMAKE_DIR})

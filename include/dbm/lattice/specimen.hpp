@@ -1,0 +1,752 @@
+// dbm — specimen builder of the reference lattice (DESIGN 9; paper 2.1, 3.2, 4).
+//
+// Builds the discrete elements and beam sites of a cylinder, a prism or a 2D
+// notched plate: seeded random points with a minimum distance, Voronoi cells
+// from voro++ (element volume and mass, shared face area A_voronoi of each
+// beam, paper 2.1 and fig 3), one beam per face shared by two elements, beam
+// radius r = r_mu * mean(R_i, R_j) (paper Table 3).
+//
+// This header needs voro++ (0.4.6 API, `voro++/voro++.hh`) and its library:
+// link the CMake target dbm::specimen, which exists when voro++ was found.
+// It is set-up code: it allocates, validates its input and throws
+// dbm::parameter_error naming the parameter, its value and the admissible range.
+//
+// Method, and the choices it makes:
+//
+// * Points: random sequential addition (RSA) with a minimum distance
+//   d = min_distance_factor * (V / N)^(1/3) in 3D, * (A / N)^(1/2) in 2D, where V
+//   (A) is the volume (area) of material, notches excluded. Candidates are drawn
+//   uniformly in the shape and kept when no kept point is closer than d (a
+//   uniform grid of cell >= d makes each test look at 27 cells, 9 in 2D). The
+//   uniform numbers come from std::mt19937_64 (whose output sequence the
+//   standard specifies) mapped to [0, 1) as (x >> 11) * 2^-53, coordinates drawn
+//   in the order x, y, z, and every value that shapes the lattice is computed
+//   with +, -, *, /, sqrt and the exact frexp/ldexp (own cube root, own cos/sin
+//   of the cylinder's wall planes), none of <cmath>'s functions that differ in
+//   the last bit between math libraries: the same seed gives the same specimen
+//   bit for bit with any standard library (for one voro++ build and one
+//   floating-point contraction setting). The number of candidates is bounded (1000 N + 10^5):
+//   past it the build fails and says how many elements were placed. RSA jams near
+//   min_distance_factor 0.90 in 3D and 0.83 in 2D (jamming coverages 0.384 and
+//   0.547); measured with this bound at 1700 elements: 0.90 builds and 0.92 fails
+//   for the cylinder, 0.84 fails for a square plate.
+// * Order: the elements are sorted along a 3D Morton (Z-order) curve of their
+//   centres (21 bits per axis, one common scale for the three axes), so that
+//   elements close in memory are close in space; beams are then listed with
+//   i < j, sorted by (i, j).
+// * Voronoi cells: voro++ in coordinates scaled by 1/d (its tolerances are
+//   absolute, 1e-11: the scaling makes them relative to the lattice spacing,
+//   whatever the unit of length). Prism: the container box is the prism. Plate:
+//   the container box is x in [0, thickness] with every point at x = thickness/2,
+//   so the cells are prisms of the plate's thickness (a 2D Voronoi tessellation
+//   in the y-z plane extruded through x). Cylinder: the cells are computed in the
+//   bounding box and each cell is then clipped by the faces of the regular
+//   1024-gon prism circumscribed to the cylinder that cut it. voro++'s
+//   wall_cylinder cuts each cell by the single plane tangent to the cylinder at
+//   the point nearest to that cell's element, so two cells sharing a face that
+//   reaches the wall are cut by different planes: the two sides of the face
+//   disagree on its area, and the cells overlap or leave gaps at the wall. With
+//   one global set of planes the tessellation stays exact and consistent; the
+//   cells fill the 1024-gon prism, whose volume is
+//   pi R^2 L * (1024 / pi) tan(pi / 1024) = pi R^2 L * (1 + 3.1e-6).
+// * Beams: one per face shared by two elements, A_voronoi = that face's area,
+//   taken from both cells and checked to agree (to 1e-9 d^2 plus 1e-9 of the
+//   area), the mean of the two kept. A face seen from one side only is a voro++
+//   round-off artefact when its area is below 1e-9 d^2 and is dropped; a larger
+//   one is an internal error (std::logic_error).
+// * Notches (plate only), rectangles through the thickness, closed: no element
+//   lies in one. The cells are built with void points in the notches, then the
+//   void points and every face they share are dropped, so the notch boundary is
+//   made of Voronoi faces between elements and void points. The void points are
+//   (a) the RSA's own: it runs over the whole plate and a point that falls in a
+//   notch becomes a void point (same minimum distance, same random sequence)
+//   until N elements lie outside the notches, so the density is the same on both
+//   sides of a notch edge and the cells' boundary is unbiased there; and (b) a
+//   seal: a row of void points along each notch's centre line, end to end, spaced
+//   at most half the notch's width w. A point of that line is nearer to a void
+//   point (within w/4, or the row's end point) than to any element (at least w/2
+//   away, or beyond that end), so no element's cell reaches the line: no cell
+//   extends across a notch, however thin. The boundary is approximate at the
+//   scale of d: measured on a 0.1 m square plate, 2000 and 7800 elements, 3
+//   seeds, the cell volumes add up to the notched plate's to within 0.19 P d t
+//   for notches 3 d wide or more, 0.26 P d t from 1.3 d, 0.39 P d t from 0.6 d and
+//   0.5 P d t at 0.3 d (P the notches' perimeter, t the thickness; thin notches
+//   lose material to the seal). Last, a beam whose segment crosses a notch's interior is
+//   dropped: with the seal this only happens where the segment between two
+//   cells that touch around a notch's corner cuts that corner.
+// * Element radius R_i: half the mean distance to its Voronoi neighbours (the
+//   elements it has a beam with). GranOO's elements are spheres that about
+//   touch; this keeps r_mu comparable with the paper's 0.6.
+// * Element inertia: that of the sphere of the cell's volume,
+//   I = 2/5 m R_eq^2 with R_eq = (3 V / (4 pi))^(1/3) (same formula for the plate,
+//   whose cells are prisms). Mass m = density * V.
+// * Beam length: the distance between the two centres; beam radius
+//   r_mu * (R_i + R_j) / 2.
+#pragma once
+
+#include <dbm/error.hpp>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <voro++/voro++.hh>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <numeric>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace dbm::lattice {
+
+/// Cylinder, axis along z: x^2 + y^2 < radius^2, z in [0, length).
+struct cylinder {
+  double radius, length;
+};
+
+/// Rectangular prism [0, lx) x [0, ly) x [0, lz).
+struct prism {
+  double lx, ly, lz;
+};
+
+/// Rectangular notch through the plate's thickness: [y_min, y_max] x [z_min, z_max].
+struct notch {
+  double y_min, y_max, z_min, z_max;
+};
+
+/// 2D plate in the y-z plane: y in [0, width), z in [0, height), x in [0, thickness];
+/// one layer of elements at x = thickness / 2. Notches lie inside the plate (they may
+/// touch its edges) and may overlap.
+struct plate {
+  double width /*y*/, height /*z*/, thickness /*x*/;
+  std::vector<notch> notches;
+};
+
+struct specimen_options {
+  std::uint64_t seed = 1;
+  /// Target element count, placed exactly (or the build fails).
+  int elements = 5700;
+  /// Minimum distance = factor * (V / N)^(1/3) in 3D, factor * (A / N)^(1/2) in 2D.
+  double min_distance_factor = 0.7;
+  /// Beam radius = r_mu * mean(R_i, R_j) (paper Table 3).
+  double r_mu = 0.6;
+  /// kg/m^3 (mass = density * cell volume).
+  double density = 2400;
+};
+
+/// A beam between elements i < j: the shared Voronoi face's area, the beam's radius
+/// and its length (the distance between the two centres).
+struct beam_site {
+  int i, j;
+  double A_voronoi;
+  double radius;
+  double length;
+};
+
+struct specimen {
+  enum class kind { cylinder, prism, plate } shape = kind::prism;
+  bool planar = false;                       ///< true for the plate (2D scene)
+  std::vector<Eigen::Vector3d> position;     ///< element centres, in Morton order
+  std::vector<double> volume, mass, radius, inertia;  ///< cell volume, mass, R_i, inertia
+  std::vector<beam_site> beams;              ///< i < j, sorted by (i, j)
+  Eigen::AlignedBox3d bounds;                ///< the shape's bounding box
+  /// Cylinder: pi R^2 (normal to z); prism: lx * ly; plate: thickness * width (normal
+  /// to z, notches not subtracted).
+  double section_area = 0;
+  double min_distance = 0;
+
+  int element_count() const { return static_cast<int>(position.size()); }
+  int beam_count() const { return static_cast<int>(beams.size()); }
+  /// Mean number of beams per element, 2 * beams / elements.
+  double mean_coordination() const {
+    return position.empty() ? 0.0 : 2.0 * static_cast<double>(beams.size()) /
+                                         static_cast<double>(position.size());
+  }
+};
+
+namespace detail {
+
+using dbm::detail::format_number;
+using dbm::detail::require_positive;
+
+/// Uniform doubles in [0, 1) on the 2^-53 grid from std::mt19937_64, whose output
+/// the standard specifies: the same on every standard library.
+class unit_random {
+public:
+  explicit unit_random(std::uint64_t seed) : engine_(seed) {}
+  double operator()() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+
+private:
+  std::mt19937_64 engine_;
+};
+
+// Reproducibility across standard libraries: <cmath>'s cbrt, pow, sin and cos
+// are not correctly rounded and differ in the last bit between math libraries,
+// so whatever decides the lattice uses +, -, *, /, sqrt (IEEE, correctly rounded)
+// and the exact frexp/ldexp only.
+
+/// Cube root of a positive finite x by Newton's method on the mantissa.
+inline double cube_root(double x) {
+  int e = 0;
+  double m = std::frexp(x, &e);  // x = m 2^e, m in [0.5, 1)
+  const int r = ((e % 3) + 3) % 3;
+  m = std::ldexp(m, r);  // m in [0.5, 4), e - r divisible by 3
+  e -= r;
+  double y = 1;
+  for (int k = 0; k < 12; ++k) y -= (y * y * y - m) / (3 * y * y);
+  return std::ldexp(y, e / 3);
+}
+
+/// x^(1/dim) for dim 2 or 3.
+inline double dim_root(double x, int dim) { return dim == 2 ? std::sqrt(x) : cube_root(x); }
+
+/// cos and sin of 2 pi k / sides (sides a multiple of 8), by octant symmetry and
+/// Taylor series on [0, pi/4] (the first neglected term is below 1e-20).
+inline Eigen::Vector2d polygon_normal(int k, int sides) {
+  const double pi = 3.141592653589793238462643383279502884;
+  const int quarter = sides / 4, eighth = sides / 8;
+  const int q = k / quarter, r = k % quarter;
+  const auto cos_sin = [&](int j) {
+    const double x = j * (2 * pi / sides), x2 = x * x;
+    double c = 1, s = 1;  // Horner, down from x^20 / 20! and x^21 / 21!
+    for (int n = 20; n >= 2; n -= 2) {
+      c = 1 - c * x2 / (n * (n - 1));
+      s = 1 - s * x2 / ((n + 1) * n);
+    }
+    return Eigen::Vector2d(c, s * x);
+  };
+  Eigen::Vector2d v = r <= eighth ? cos_sin(r) : cos_sin(quarter - r).reverse().eval();
+  for (int t = 0; t < q; ++t) v = Eigen::Vector2d(-v.y(), v.x()).eval();  // + 90 degrees
+  return v;
+}
+
+/// The shape as the builder sees it.
+struct region {
+  specimen::kind shape = specimen::kind::prism;
+  int dim = 3;                     // 2 for the plate
+  Eigen::Vector3d lo{0, 0, 0}, hi{0, 0, 0};
+  double radius = 0;               // cylinder
+  std::vector<notch> notches;      // plate
+  double measure = 0;              // material volume (3D) or area (2D)
+  double smallest = 0;             // smallest dimension of the shape
+
+  /// A uniform point of the shape (notches included); coordinates drawn x, y, z.
+  Eigen::Vector3d sample(unit_random& u) const {
+    const Eigen::Vector3d e = hi - lo;
+    Eigen::Vector3d p;
+    if (dim == 2) {
+      p.x() = lo.x() + 0.5 * e.x();
+      p.y() = lo.y() + e.y() * u();
+      p.z() = lo.z() + e.z() * u();
+      return p;
+    }
+    for (;;) {
+      p.x() = lo.x() + e.x() * u();
+      p.y() = lo.y() + e.y() * u();
+      p.z() = lo.z() + e.z() * u();
+      if (shape != specimen::kind::cylinder || p.x() * p.x() + p.y() * p.y() < radius * radius)
+        return p;
+    }
+  }
+
+  bool in_notch(const Eigen::Vector3d& p) const {
+    for (const notch& n : notches)
+      if (p.y() >= n.y_min && p.y() <= n.y_max && p.z() >= n.z_min && p.z() <= n.z_max)
+        return true;
+    return false;
+  }
+};
+
+/// Does the segment a-b meet the open rectangle (y_min, y_max) x (z_min, z_max) of a
+/// notch (y-z plane)? Liang-Barsky clipping of the segment's parameter interval.
+inline bool segment_crosses_notch(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                  const notch& n) {
+  double t0 = 0, t1 = 1;
+  const double lo[2] = {n.y_min, n.z_min}, hi[2] = {n.y_max, n.z_max};
+  const double pa[2] = {a.y(), a.z()}, pb[2] = {b.y(), b.z()};
+  for (int k = 0; k < 2; ++k) {
+    const double dk = pb[k] - pa[k];
+    if (dk == 0) {
+      if (!(pa[k] > lo[k] && pa[k] < hi[k])) return false;
+      continue;
+    }
+    double ta = (lo[k] - pa[k]) / dk, tb = (hi[k] - pa[k]) / dk;
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (!(t0 < t1)) return false;
+  }
+  return true;
+}
+
+/// Uniform grid over a box with cells at least `cell` wide: the points closer than
+/// `cell` to a query are in the 3^dim cells around it.
+class point_grid {
+public:
+  point_grid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double cell, int dim)
+      : lo_(lo) {
+    for (int k = 0; k < 3; ++k) {
+      const double e = hi[k] - lo[k];
+      n_[k] = (dim == 2 && k == 0) ? 1 : std::max(1, static_cast<int>(std::floor(e / cell)));
+      inv_[k] = static_cast<double>(n_[k]) / e;
+    }
+    head_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2], -1);
+  }
+
+  /// True when no stored point is closer than sqrt(d2) to p.
+  bool far_from_all(const Eigen::Vector3d& p, double d2,
+                    const std::vector<Eigen::Vector3d>& pts) const {
+    int c[3];
+    locate(p, c);
+    for (int i = std::max(0, c[0] - 1); i <= std::min(n_[0] - 1, c[0] + 1); ++i)
+      for (int j = std::max(0, c[1] - 1); j <= std::min(n_[1] - 1, c[1] + 1); ++j)
+        for (int k = std::max(0, c[2] - 1); k <= std::min(n_[2] - 1, c[2] + 1); ++k)
+          for (int q = head_[index(i, j, k)]; q >= 0; q = next_[static_cast<std::size_t>(q)])
+            if ((pts[static_cast<std::size_t>(q)] - p).squaredNorm() < d2) return false;
+    return true;
+  }
+
+  void insert(int id, const Eigen::Vector3d& p) {
+    int c[3];
+    locate(p, c);
+    const std::size_t h = index(c[0], c[1], c[2]);
+    if (next_.size() <= static_cast<std::size_t>(id)) next_.resize(static_cast<std::size_t>(id) + 1, -1);
+    next_[static_cast<std::size_t>(id)] = head_[h];
+    head_[h] = id;
+  }
+
+private:
+  void locate(const Eigen::Vector3d& p, int c[3]) const {
+    for (int k = 0; k < 3; ++k)
+      c[k] = std::clamp(static_cast<int>(std::floor((p[k] - lo_[k]) * inv_[k])), 0, n_[k] - 1);
+  }
+  std::size_t index(int i, int j, int k) const {
+    return (static_cast<std::size_t>(i) * n_[1] + j) * n_[2] + k;
+  }
+  Eigen::Vector3d lo_;
+  int n_[3];
+  double inv_[3];
+  std::vector<int> head_, next_;
+};
+
+struct point_set {
+  std::vector<Eigen::Vector3d> material, voids;
+};
+
+/// Random sequential addition: exactly n points outside the notches, none closer
+/// than d to another (void points in the notches included).
+inline point_set place_points(const region& r, const specimen_options& o, double d) {
+  const int n = o.elements;
+  unit_random u(o.seed);
+  // Cell at least d, and not much finer than the mean spacing (memory bound when
+  // the factor is small).
+  const double spacing = dim_root(r.measure / n, r.dim);
+  point_grid grid(r.lo, r.hi, std::max(d, 0.5 * spacing), r.dim);
+  std::vector<Eigen::Vector3d> all;
+  std::vector<char> is_void;
+  all.reserve(static_cast<std::size_t>(n));
+  const long long max_attempts = 1000LL * n + 100000;
+  long long attempts = 0;
+  int placed = 0;
+  const double d2 = d * d;
+  while (placed < n && attempts < max_attempts) {
+    const Eigen::Vector3d p = r.sample(u);
+    ++attempts;
+    if (!grid.far_from_all(p, d2, all)) continue;
+    grid.insert(static_cast<int>(all.size()), p);
+    all.push_back(p);
+    const bool v = r.in_notch(p);
+    is_void.push_back(v ? 1 : 0);
+    if (!v) ++placed;
+  }
+  if (placed < n) {
+    std::ostringstream why;
+    why << "places only " << placed << " of the " << n << " elements with the minimum distance "
+        << format_number(d) << " after " << attempts << " random candidates (seed " << o.seed
+        << ")";
+    throw parameter_error("min_distance_factor", o.min_distance_factor,
+                          r.dim == 3 ? "(0, about 0.9] in 3D (random sequential addition jams there)"
+                                     : "(0, about 0.83] in 2D (random sequential addition jams there)",
+                          why.str());
+  }
+  point_set s;
+  s.material.reserve(static_cast<std::size_t>(n));
+  for (std::size_t k = 0; k < all.size(); ++k) (is_void[k] ? s.voids : s.material).push_back(all[k]);
+  // The seal: void points along each notch's centre line (in its long direction),
+  // from end to end, spaced at most half the notch's width w: no element's cell
+  // reaches the centre line, however thin the notch (see the header comment).
+  for (const notch& nt : r.notches) {
+    const double wy = nt.y_max - nt.y_min, wz = nt.z_max - nt.z_min;
+    const bool along_y = wy >= wz;
+    const double len = along_y ? wy : wz, w = along_y ? wz : wy;
+    const int m = std::max(1, static_cast<int>(std::ceil(len / (0.5 * w))));
+    const double x = r.lo.x() + 0.5 * (r.hi.x() - r.lo.x());
+    for (int k = 0; k <= m; ++k) {
+      const double t = static_cast<double>(k) / m;
+      s.voids.push_back(along_y ? Eigen::Vector3d(x, nt.y_min + t * wy, 0.5 * (nt.z_min + nt.z_max))
+                                : Eigen::Vector3d(x, 0.5 * (nt.y_min + nt.y_max), nt.z_min + t * wz));
+    }
+  }
+  return s;
+}
+
+/// The 21 low bits of x spread to every third bit.
+inline std::uint64_t spread_bits_3(std::uint64_t x) {
+  x &= 0x1fffffULL;
+  x = (x | x << 32) & 0x1f00000000ffffULL;
+  x = (x | x << 16) & 0x1f0000ff0000ffULL;
+  x = (x | x << 8) & 0x100f00f00f00f00fULL;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+  x = (x | x << 2) & 0x1249249249249249ULL;
+  return x;
+}
+
+/// The permutation that sorts the points along a 3D Morton curve of the box
+/// lo-hi (one common scale for the three axes; ties broken by index).
+inline std::vector<int> morton_order(const std::vector<Eigen::Vector3d>& p, const Eigen::Vector3d& lo,
+                                     const Eigen::Vector3d& hi) {
+  const double top = static_cast<double>((1u << 21) - 1);
+  const double scale = top / (hi - lo).maxCoeff();
+  std::vector<std::uint64_t> key(p.size());
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    std::uint64_t code = 0;
+    for (int a = 0; a < 3; ++a) {
+      const double q = std::clamp(std::floor((p[k][a] - lo[a]) * scale), 0.0, top);
+      code |= spread_bits_3(static_cast<std::uint64_t>(q)) << a;
+    }
+    key[k] = code;
+  }
+  std::vector<int> order(p.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const std::uint64_t ka = key[static_cast<std::size_t>(a)], kb = key[static_cast<std::size_t>(b)];
+    return ka != kb ? ka < kb : a < b;
+  });
+  return order;
+}
+
+/// One side's view of a face between elements a < b.
+struct half_face {
+  int a, b;
+  int side;  // 0: seen from a's cell, 1: from b's
+  double area;
+};
+
+/// Cells of the material points (ids 0..n-1) among all points (voids n..), in the
+/// scaled coordinates of voro++: volumes and faces between two material points.
+inline void voronoi_cells(const region& r, const std::vector<Eigen::Vector3d>& material,
+                          const std::vector<Eigen::Vector3d>& voids, double d,
+                          std::vector<double>& volume, std::vector<half_face>& faces) {
+  const int n = static_cast<int>(material.size());
+  const int total = n + static_cast<int>(voids.size());
+  const Eigen::Vector3d ext = (r.hi - r.lo) / d;
+  // Blocks of about voro::optimal_particles points each.
+  int nb[3] = {1, 1, 1};
+  if (r.dim == 3) {
+    const double s = cube_root(ext.prod() * voro::optimal_particles / total);
+    for (int k = 0; k < 3; ++k) nb[k] = std::max(1, static_cast<int>(std::lround(ext[k] / s)));
+  } else {
+    const double s = std::sqrt(ext.y() * ext.z() * voro::optimal_particles / total);
+    for (int k = 1; k < 3; ++k) nb[k] = std::max(1, static_cast<int>(std::lround(ext[k] / s)));
+  }
+  voro::container con(0, ext.x(), 0, ext.y(), 0, ext.z(), nb[0], nb[1], nb[2], false, false, false,
+                      8);
+  const auto scaled = [&](const Eigen::Vector3d& p) {
+    Eigen::Vector3d q = (p - r.lo) / d;
+    for (int k = 0; k < 3; ++k)  // voro++ drops a point on the upper face
+      if (!(q[k] < ext[k])) q[k] = std::nextafter(ext[k], 0.0);
+    return q;
+  };
+  for (int k = 0; k < total; ++k) {
+    const Eigen::Vector3d q =
+        scaled(k < n ? material[static_cast<std::size_t>(k)] : voids[static_cast<std::size_t>(k - n)]);
+    con.put(k, q.x(), q.y(), q.z());
+  }
+  if (con.total_particles() != total)
+    throw std::logic_error("dbm: voro++ did not store every point of the specimen");
+
+  // Cylinder: the faces of the circumscribed regular 1024-gon, centre c, apothem R/d.
+  const int sides = 1024;
+  const double pi = 3.141592653589793238462643383279502884;
+  const double cR = r.radius / d;
+  const Eigen::Vector3d c = (Eigen::Vector3d(0, 0, 0) - r.lo) / d;
+  const double dphi = 2 * pi / sides;
+
+  volume.assign(static_cast<std::size_t>(n), -1.0);
+  faces.clear();
+  voro::c_loop_all loop(con);
+  voro::voronoicell_neighbor cell;
+  std::vector<int> neighbours;
+  std::vector<double> areas, verts;
+  std::vector<int> planes;
+  std::vector<unsigned char> marked(r.shape == specimen::kind::cylinder ? sides : 0, 0);
+  std::vector<Eigen::Vector2d> normal(marked.size());
+  for (std::size_t k = 0; k < normal.size(); ++k) normal[k] = polygon_normal(static_cast<int>(k), sides);
+  if (loop.start()) do {
+      const int id = loop.pid();
+      if (id >= n) continue;  // void point
+      if (!con.compute_cell(cell, loop))
+        throw std::logic_error("dbm: voro++ could not compute the cell of element " +
+                               std::to_string(id));
+      if (r.shape == specimen::kind::cylinder) {
+        double px, py, pz;
+        loop.pos(px, py, pz);
+        cell.vertices(px, py, pz, verts);
+        planes.clear();
+        for (std::size_t v = 0; v + 2 < verts.size(); v += 3) {
+          const double vx = verts[v] - c.x(), vy = verts[v + 1] - c.y();
+          const double rv = std::hypot(vx, vy);
+          if (!(rv > cR)) continue;
+          // Faces k with rv cos(theta_v - phi_k) > cR: |theta_v - phi_k| < acos(cR / rv).
+          const double th = std::atan2(vy, vx), half = std::acos(cR / rv);
+          const int k0 = static_cast<int>(std::floor((th - half) / dphi)) - 1;
+          const int k1 = static_cast<int>(std::ceil((th + half) / dphi)) + 1;
+          for (int k = k0; k <= k1; ++k) {
+            const int m = ((k % sides) + sides) % sides;
+            if (!marked[static_cast<std::size_t>(m)]) {
+              marked[static_cast<std::size_t>(m)] = 1;
+              planes.push_back(m);
+            }
+          }
+        }
+        // Cut in index order, whatever order the vertices found the faces in.
+        std::sort(planes.begin(), planes.end());
+        const double ox = px - c.x(), oy = py - c.y();
+        for (int k : planes) {
+          marked[static_cast<std::size_t>(k)] = 0;
+          const Eigen::Vector2d& nk = normal[static_cast<std::size_t>(k)];
+          const double nx = nk.x(), ny = nk.y();
+          // Keep X . n < cR - n . (p - c), X relative to the element.
+          if (!cell.nplane(nx, ny, 0.0, 2 * (cR - (nx * ox + ny * oy)), -7))
+            throw std::logic_error("dbm: the cylinder wall removed the cell of element " +
+                                   std::to_string(id));
+        }
+      }
+      cell.neighbors(neighbours);
+      cell.face_areas(areas);
+      volume[static_cast<std::size_t>(id)] = cell.volume() * d * d * d;
+      for (std::size_t f = 0; f < neighbours.size(); ++f) {
+        const int j = neighbours[f];
+        if (j < 0 || j >= n || j == id) continue;  // wall, void point
+        faces.push_back(half_face{std::min(id, j), std::max(id, j), id < j ? 0 : 1, areas[f] * d * d});
+      }
+    } while (loop.inc());
+  for (int k = 0; k < n; ++k)
+    if (volume[static_cast<std::size_t>(k)] < 0)
+      throw std::logic_error("dbm: voro++ computed no cell for element " + std::to_string(k));
+}
+
+inline void validate_options(const specimen_options& o) {
+  if (o.elements < 2)
+    throw parameter_error("elements", o.elements, "an integer >= 2", "is too few for a lattice");
+  require_positive("min_distance_factor", o.min_distance_factor);
+  require_positive("r_mu", o.r_mu);
+  require_positive("density", o.density);
+}
+
+/// Everything after the shape: points, order, cells, beams, element properties.
+inline specimen build(const region& r, const specimen_options& o) {
+  validate_options(o);
+  const int n = o.elements;
+  if (!(r.measure > 0))
+    throw parameter_error(r.dim == 3 ? "volume" : "area", r.measure, "> 0",
+                          "leaves an empty specimen");
+  const double d = o.min_distance_factor * dim_root(r.measure / n, r.dim);
+  if (!(d < r.smallest)) {
+    std::ostringstream why;
+    why << "exceeds the specimen's smallest dimension " << format_number(r.smallest)
+        << " (min_distance_factor " << format_number(o.min_distance_factor) << ", " << n
+        << " elements): use more elements or a smaller factor";
+    throw parameter_error("min_distance", d, "< " + format_number(r.smallest), why.str());
+  }
+
+  for (std::size_t q = 0; q < r.notches.size(); ++q) {
+    const notch& nt = r.notches[q];
+    const double w = std::min(nt.y_max - nt.y_min, nt.z_max - nt.z_min);
+    if (!(w >= 0.01 * d))
+      throw parameter_error("plate.notches[" + std::to_string(q) + "] width", w,
+                            ">= 0.01 min_distance = " + format_number(0.01 * d),
+                            "is too thin for this lattice (its seal has a void point every "
+                            "half width)");
+  }
+
+  point_set pts = place_points(r, o, d);
+  const std::vector<int> order = morton_order(pts.material, r.lo, r.hi);
+
+  specimen s;
+  s.shape = r.shape;
+  s.planar = r.dim == 2;
+  s.bounds = Eigen::AlignedBox3d(r.lo, r.hi);
+  s.min_distance = d;
+  s.position.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k)
+    s.position[static_cast<std::size_t>(k)] = pts.material[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
+
+  std::vector<half_face> faces;
+  voronoi_cells(r, s.position, pts.voids, d, s.volume, faces);
+
+  // Pair the two sides of each face.
+  std::sort(faces.begin(), faces.end(), [](const half_face& x, const half_face& y) {
+    if (x.a != y.a) return x.a < y.a;
+    if (x.b != y.b) return x.b < y.b;
+    return x.side < y.side;
+  });
+  const double tiny = 1e-9 * d * d;
+  for (std::size_t f = 0; f < faces.size();) {
+    const int a = faces[f].a, b = faces[f].b;
+    double side_area[2] = {0, 0};
+    bool seen[2] = {false, false};
+    for (; f < faces.size() && faces[f].a == a && faces[f].b == b; ++f) {
+      side_area[faces[f].side] += faces[f].area;
+      seen[faces[f].side] = true;
+    }
+    if (!(seen[0] && seen[1])) {
+      const double area = side_area[0] + side_area[1];
+      if (area <= tiny) continue;
+      std::ostringstream m;
+      m << "dbm: the Voronoi face between elements " << a << " and " << b
+        << " is seen from one cell only (area " << format_number(area) << ")";
+      throw std::logic_error(m.str());
+    }
+    if (std::fabs(side_area[0] - side_area[1]) >
+        tiny + 1e-9 * std::max(side_area[0], side_area[1])) {
+      std::ostringstream m;
+      m << "dbm: the two cells of elements " << a << " and " << b
+        << " disagree on their face's area: " << format_number(side_area[0]) << " and "
+        << format_number(side_area[1]);
+      throw std::logic_error(m.str());
+    }
+    const double area = 0.5 * (side_area[0] + side_area[1]);
+    if (!(area > 0)) continue;
+    const Eigen::Vector3d& pa = s.position[static_cast<std::size_t>(a)];
+    const Eigen::Vector3d& pb = s.position[static_cast<std::size_t>(b)];
+    bool crosses = false;
+    for (const notch& nt : r.notches) crosses = crosses || segment_crosses_notch(pa, pb, nt);
+    if (crosses) continue;
+    s.beams.push_back(beam_site{a, b, area, 0.0, (pb - pa).norm()});
+  }
+
+  // Element radius, mass, inertia.
+  std::vector<double> sum(static_cast<std::size_t>(n), 0.0);
+  std::vector<int> count(static_cast<std::size_t>(n), 0);
+  for (const beam_site& bs : s.beams) {
+    sum[static_cast<std::size_t>(bs.i)] += bs.length;
+    sum[static_cast<std::size_t>(bs.j)] += bs.length;
+    ++count[static_cast<std::size_t>(bs.i)];
+    ++count[static_cast<std::size_t>(bs.j)];
+  }
+  const double pi = 3.141592653589793238462643383279502884;
+  s.radius.resize(static_cast<std::size_t>(n));
+  s.mass.resize(static_cast<std::size_t>(n));
+  s.inertia.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    const std::size_t q = static_cast<std::size_t>(k);
+    if (count[q] == 0) {
+      std::ostringstream why;
+      const Eigen::Vector3d& p = s.position[q];
+      why << "leaves element " << k << " at (" << format_number(p.x()) << ", "
+          << format_number(p.y()) << ", " << format_number(p.z()) << ") without any beam";
+      throw parameter_error("elements", n,
+                            "a count for which every element has a beam (isolated by notches?)",
+                            why.str());
+    }
+    s.radius[q] = 0.5 * sum[q] / count[q];
+    s.mass[q] = o.density * s.volume[q];
+    const double R_eq = cube_root(3 * s.volume[q] / (4 * pi));
+    s.inertia[q] = 0.4 * s.mass[q] * R_eq * R_eq;
+  }
+  for (beam_site& bs : s.beams)
+    bs.radius = o.r_mu * 0.5 * (s.radius[static_cast<std::size_t>(bs.i)] + s.radius[static_cast<std::size_t>(bs.j)]);
+  return s;
+}
+
+}  // namespace detail
+
+/// Cylinder of paper 3.2 (70 mm long, radius 35 mm, about 5700 elements there).
+inline specimen build_specimen(const cylinder& c, const specimen_options& o) {
+  dbm::detail::require_positive("cylinder.radius", c.radius);
+  dbm::detail::require_positive("cylinder.length", c.length);
+  detail::region r;
+  r.shape = specimen::kind::cylinder;
+  r.dim = 3;
+  r.lo = Eigen::Vector3d(-c.radius, -c.radius, 0);
+  r.hi = Eigen::Vector3d(c.radius, c.radius, c.length);
+  r.radius = c.radius;
+  r.measure = 3.141592653589793238462643383279502884 * c.radius * c.radius * c.length;
+  r.smallest = std::min(2 * c.radius, c.length);
+  specimen s = detail::build(r, o);
+  s.section_area = 3.141592653589793238462643383279502884 * c.radius * c.radius;
+  return s;
+}
+
+inline specimen build_specimen(const prism& p, const specimen_options& o) {
+  dbm::detail::require_positive("prism.lx", p.lx);
+  dbm::detail::require_positive("prism.ly", p.ly);
+  dbm::detail::require_positive("prism.lz", p.lz);
+  detail::region r;
+  r.shape = specimen::kind::prism;
+  r.dim = 3;
+  r.lo = Eigen::Vector3d(0, 0, 0);
+  r.hi = Eigen::Vector3d(p.lx, p.ly, p.lz);
+  r.measure = p.lx * p.ly * p.lz;
+  r.smallest = std::min({p.lx, p.ly, p.lz});
+  specimen s = detail::build(r, o);
+  s.section_area = p.lx * p.ly;
+  return s;
+}
+
+/// 2D plate (paper 4): one layer of elements in the y-z plane at x = thickness / 2.
+inline specimen build_specimen(const plate& p, const specimen_options& o) {
+  dbm::detail::require_positive("plate.width", p.width);
+  dbm::detail::require_positive("plate.height", p.height);
+  dbm::detail::require_positive("plate.thickness", p.thickness);
+  for (std::size_t k = 0; k < p.notches.size(); ++k) {
+    const notch& n = p.notches[k];
+    const std::string at = "plate.notches[" + std::to_string(k) + "].";
+    const auto within = [&](const std::string& name, double v, double hi) {
+      if (!(v >= 0 && v <= hi))
+        throw parameter_error(at + name, v, "[0, " + dbm::detail::format_number(hi) + "]");
+    };
+    within("y_min", n.y_min, p.width);
+    within("y_max", n.y_max, p.width);
+    within("z_min", n.z_min, p.height);
+    within("z_max", n.z_max, p.height);
+    if (!(n.y_max > n.y_min))
+      throw parameter_error(at + "y_max", n.y_max, "> y_min = " + dbm::detail::format_number(n.y_min));
+    if (!(n.z_max > n.z_min))
+      throw parameter_error(at + "z_max", n.z_max, "> z_min = " + dbm::detail::format_number(n.z_min));
+  }
+  detail::region r;
+  r.shape = specimen::kind::plate;
+  r.dim = 2;
+  r.lo = Eigen::Vector3d(0, 0, 0);
+  r.hi = Eigen::Vector3d(p.thickness, p.width, p.height);
+  r.notches = p.notches;
+  // Material area: the plate less the union of the notches (exact, on the grid of
+  // the notches' edges).
+  std::vector<double> ys{0, p.width}, zs{0, p.height};
+  for (const notch& n : p.notches) {
+    ys.insert(ys.end(), {n.y_min, n.y_max});
+    zs.insert(zs.end(), {n.z_min, n.z_max});
+  }
+  std::sort(ys.begin(), ys.end());
+  std::sort(zs.begin(), zs.end());
+  double notched = 0;
+  for (std::size_t a = 0; a + 1 < ys.size(); ++a)
+    for (std::size_t b = 0; b + 1 < zs.size(); ++b) {
+      const double ym = 0.5 * (ys[a] + ys[a + 1]), zm = 0.5 * (zs[b] + zs[b + 1]);
+      if (r.in_notch(Eigen::Vector3d(0, ym, zm))) notched += (ys[a + 1] - ys[a]) * (zs[b + 1] - zs[b]);
+    }
+  r.measure = std::max(0.0, p.width * p.height - notched);
+  r.smallest = std::min(p.width, p.height);
+  specimen s = detail::build(r, o);
+  s.section_area = p.thickness * p.width;
+  return s;
+}
+
+}  // namespace dbm::lattice
