@@ -72,3 +72,30 @@ TEST_CASE("bad input of the static test and of the calibration") {
   // A cubic lattice has nu_M = 0 whatever r_mu: a target of 0.2 is not reachable.
   CHECK_THROWS_AS(dbm::lattice::calibrate_elastic(g, 30e9, 0.2), dbm::parameter_error);
 }
+
+#ifdef DBM_TEST_HAVE_SPECIMEN
+#include <dbm/lattice/specimen.hpp>
+
+TEST_CASE("calibration on a Voronoi cylinder reaches its targets within 2%") {
+  dbm::lattice::specimen_options o;
+  o.elements = 600;
+  const auto s = dbm::lattice::build_specimen(dbm::lattice::cylinder{0.035, 0.07}, o);
+  // nu_M decreases as the beams thicken: the calibration brackets on that.
+  const double nu_thin = dbm::lattice::elastic_tension(s, 1e11, 0.3, 0.3).nu_macro;
+  const double nu_mid = dbm::lattice::elastic_tension(s, 1e11, 0.3, 0.6).nu_macro;
+  const double nu_thick = dbm::lattice::elastic_tension(s, 1e11, 0.3, 0.9).nu_macro;
+  CHECK(nu_thin > nu_mid);
+  CHECK(nu_mid > nu_thick);
+  // Linear in E_mu on this lattice too.
+  const double E1 = dbm::lattice::elastic_tension(s, 1e11, 0.3, 0.5).E_macro;
+  const double E2 = dbm::lattice::elastic_tension(s, 3e11, 0.3, 0.5).E_macro;
+  DBM_CHECK_CLOSE(E2, 3 * E1, 1e-6, 0);
+  const auto c = dbm::lattice::calibrate_elastic(s, 39.4e9, 0.2, 0.3);
+  // An independent solve with the calibrated values.
+  const auto r = dbm::lattice::elastic_tension(s, c.E_mu, 0.3, c.r_mu);
+  DBM_CHECK_CLOSE(r.E_macro, 39.4e9, 0.02, 0);
+  DBM_CHECK_CLOSE(r.nu_macro, 0.2, 0.02, 0);
+  CHECK(c.r_mu > 0.2);
+  CHECK(c.r_mu < 1.2);
+}
+#endif
