@@ -20,6 +20,7 @@
 #include <dbm/error.hpp>
 
 #include <Eigen/Sparse>
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
@@ -159,10 +160,20 @@ elastic_response elastic_tension(const Specimen& s, double E_mu, double nu_mu, d
     }
   Sp Kff(nf, nf);
   Kff.setFromTriplets(tf.begin(), tf.end());
-  Eigen::SimplicialLDLT<Sp> solver(Kff);
+  // Conjugate gradients with an incomplete Cholesky preconditioner: a direct
+  // LDL^T of a 3D lattice with ~14 neighbours per element fills in too much
+  // (seconds at 1700 elements, minutes at 5700).
+  Eigen::ConjugateGradient<Sp, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> solver;
+  solver.setTolerance(1e-10);
+  solver.setMaxIterations(20000);
+  solver.compute(Kff);
   if (solver.info() != Eigen::Success)
-    throw std::runtime_error("dbm::lattice::elastic_tension: singular stiffness (a floating element?)");
+    throw std::runtime_error("dbm::lattice::elastic_tension: preconditioner failed (a floating element?)");
   const Eigen::VectorXd uf = solver.solve(rhs);
+  if (solver.info() != Eigen::Success)
+    throw std::runtime_error("dbm::lattice::elastic_tension: no convergence after " +
+                             std::to_string(solver.iterations()) + " iterations (error " +
+                             dbm::detail::format_number(solver.error()) + ")");
   Eigen::VectorXd u(6 * n);
   for (int d = 0; d < 6 * n; ++d) u[d] = map[d] >= 0 ? uf[map[d]] : value[d];
   const Eigen::VectorXd F = K * u;  // external loads needed (reactions at fixed dofs)
