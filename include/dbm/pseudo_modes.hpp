@@ -98,24 +98,23 @@ inline double snap_back_energy_bound(double K_I, double K_max, double delta_e_I,
 
 }  // namespace detail
 
-/// The constants of eq 5-9 for one beam, validated.
-///
-/// Throws parameter_error for non-positive or non-finite L0, radius, E0,
-/// A_voronoi, for nu outside (-1, 0.5), and when the damage law would snap
-/// back (DESIGN 7); that message gives the smallest admissible G_f_I.
-template <class T>
-pseudo_mode_constants<T> make_pseudo_mode_constants(
-    const beam_section<T>& s, const damage_parameters<T>& d,
-    shear_stiffness_form form = shear_stiffness_form::euler_bernoulli) {
-  detail::require_positive("L0", s.L0);
-  detail::require_positive("radius", s.radius);
-  detail::require_positive("E0", s.E0);
-  detail::require_open_interval("nu", s.nu, -1.0, 0.5);
-  detail::require_positive("A_voronoi", s.A_voronoi);
-  detail::require_positive("G_f_I", d.G_f_I);
-  detail::require_positive("eps_e_I", d.eps_e_I);
-  detail::require_positive("alpha", d.alpha);
+namespace detail {
 
+template <class T>
+void validate(const beam_section<T>& s, const damage_parameters<T>& d) {
+  require_positive("L0", s.L0);
+  require_positive("radius", s.radius);
+  require_positive("E0", s.E0);
+  require_open_interval("nu", s.nu, -1.0, 0.5);
+  require_positive("A_voronoi", s.A_voronoi);
+  require_positive("G_f_I", d.G_f_I);
+  require_positive("eps_e_I", d.eps_e_I);
+  require_positive("alpha", d.alpha);
+}
+
+template <class T>
+pseudo_mode_constants<T> constants_of(const beam_section<T>& s, const damage_parameters<T>& d,
+                                      shear_stiffness_form form) {
   const T pi = T(3.14159265358979323846);
   const T A = pi * s.radius * s.radius;
   pseudo_mode_constants<T> c;
@@ -131,16 +130,48 @@ pseudo_mode_constants<T> make_pseudo_mode_constants(
   c.G_f_I = (A / s.A_voronoi) * d.G_f_I;
   c.G_f_II = d.alpha * c.G_f_I;
   c.radius = s.radius;
+  return c;
+}
 
-  // Snap-back check, in double, with a margin of a few rounding errors of T so
-  // that lambda also comes out > 0 in T's arithmetic (it is a difference).
-  const double K_max = std::max({detail::to_double(c.K_shear), detail::to_double(c.K_bending),
-                                 detail::to_double(c.K_torsion), detail::to_double(c.K_I)});
-  const double beam_bound = detail::snap_back_energy_bound(
-      detail::to_double(c.K_I), K_max, detail::to_double(c.delta_e_I), detail::to_double(d.alpha));
-  const double margin = 1.0 + 64.0 * detail::scalar_epsilon<T>();
-  const double area_ratio = detail::to_double(A) / detail::to_double(s.A_voronoi);
-  const double min_material = margin * beam_bound / area_ratio;
+/// Smallest admissible material G_f,I for the beam of constants c (in double),
+/// with a margin of a few rounding errors of T so that lambda also comes out
+/// > 0 in T's arithmetic (it is a difference).
+template <class T>
+double min_material_energy(const pseudo_mode_constants<T>& c, const beam_section<T>& s,
+                           const T& alpha) {
+  const double K_max = std::max({to_double(c.K_shear), to_double(c.K_bending),
+                                 to_double(c.K_torsion), to_double(c.K_I)});
+  const double beam_bound =
+      snap_back_energy_bound(to_double(c.K_I), K_max, to_double(c.delta_e_I), to_double(alpha));
+  const double margin = 1.0 + 64.0 * scalar_epsilon<T>();
+  const double r = to_double(s.radius);
+  const double area_ratio = 3.14159265358979323846 * r * r / to_double(s.A_voronoi);
+  return margin * beam_bound / area_ratio;
+}
+
+}  // namespace detail
+
+/// The smallest material fracture energy G_f,I for which the damage law of this
+/// beam does not snap back at any mixity (DESIGN 7).  Validates its input.
+template <class T>
+double minimum_fracture_energy(const beam_section<T>& s, const damage_parameters<T>& d,
+                               shear_stiffness_form form = shear_stiffness_form::euler_bernoulli) {
+  detail::validate(s, d);
+  return detail::min_material_energy(detail::constants_of(s, d, form), s, d.alpha);
+}
+
+/// The constants of eq 5-9 for one beam, validated.
+///
+/// Throws parameter_error for non-positive or non-finite L0, radius, E0,
+/// A_voronoi, for nu outside (-1, 0.5), and when the damage law would snap
+/// back (DESIGN 7); that message gives the smallest admissible G_f_I.
+template <class T>
+pseudo_mode_constants<T> make_pseudo_mode_constants(
+    const beam_section<T>& s, const damage_parameters<T>& d,
+    shear_stiffness_form form = shear_stiffness_form::euler_bernoulli) {
+  detail::validate(s, d);
+  const pseudo_mode_constants<T> c = detail::constants_of(s, d, form);
+  const double min_material = detail::min_material_energy(c, s, d.alpha);
   if (!(detail::to_double(d.G_f_I) > min_material))
     throw parameter_error(
         "G_f_I", detail::to_double(d.G_f_I), "> " + detail::format_number(min_material),

@@ -248,3 +248,21 @@ TEST_CASE("bad input: clear errors") {
   bad_material.damage = dbm::damage_parameters<double>{0.01, 1e-4, 5.0};  // snaps back
   CHECK_THROWS_AS(dbm::lattice::integrator<double>(g, bad_material), dbm::parameter_error);
 }
+
+TEST_CASE("snap-back policy raise_energy: the beams get the smallest admissible energy") {
+  const dbm_test::grid_lattice g(3, 3, 3);
+  auto m = concrete();
+  m.damage = dbm::damage_parameters<double>{0.01, 1e-4, 5.0};
+  m.snap_back = dbm::lattice::snap_back_policy::raise_energy;
+  dbm::lattice::integrator<double> lat(g, m);
+  CHECK(lat.raised_beams() == lat.beam_count());  // all identical beams, all below
+  // Each raised beam is 1% above its snap-back bound: admissible, barely.
+  const auto& b = lat.beams()[0];
+  const dbm::beam_section<double> sec{b.bond.props.L0, b.bond.props.radius, 30e9, 0.2, b.A_voronoi};
+  const double G_min = dbm::minimum_fracture_energy(sec, m.damage);
+  DBM_CHECK_CLOSE(b.modes.G_f_I, 1.01 * G_min * dbm::detail::to_double(b.bond.props.area()) / b.A_voronoi,
+                  1e-12, 0);
+  m.damage.G_f_I = 60.0;  // admissible: nothing raised
+  dbm::lattice::integrator<double> ok(g, m);
+  CHECK(ok.raised_beams() == 0);
+}

@@ -38,12 +38,21 @@
 namespace dbm {
 namespace lattice {
 
+/// What to do with a beam whose damage law would snap back (DESIGN 7): its
+/// fracture energy G_f,I* = (A / A_voronoi) G_f,I is below the elastic energy
+/// at the peak, which happens to beams on large Voronoi faces and to long beams.
+enum class snap_back_policy {
+  reject,       ///< throw parameter_error naming the beam (default)
+  raise_energy  ///< give that beam the smallest admissible G_f,I plus 1%, and count it
+};
+
 /// Material of the beams (one for the whole lattice).
 struct material {
   double E0;  ///< micro Young modulus E_mu
   double nu;  ///< micro Poisson ratio nu_mu, in (-1, 0.5)
   damage_parameters<double> damage;
   shear_stiffness_form shear_form = shear_stiffness_form::euler_bernoulli;
+  snap_back_policy snap_back = snap_back_policy::reject;
 };
 
 /// Degrees of freedom of an element, world frame.
@@ -110,8 +119,18 @@ public:
       if (b.i < 0 || b.j < 0 || b.i >= n || b.j >= n || b.i == b.j)
         throw parameter_error("beam element index", double(b.i == b.j ? b.i : std::max(b.i, b.j)),
                               "distinct indices in [0, " + std::to_string(n - 1) + "]");
+      damage_parameters<T> p = params;
+      if (m.snap_back == snap_back_policy::raise_energy) {
+        const beam_section<T> sec{T((s.position[b.j] - s.position[b.i]).norm()), T(b.radius),
+                                  T(m.E0), T(m.nu), T(b.A_voronoi)};
+        const double G_min = minimum_fracture_energy(sec, params, m.shear_form);
+        if (!(m.damage.G_f_I > G_min)) {
+          p.G_f_I = T(1.01 * G_min);
+          ++raised_beams_;
+        }
+      }
       beams_.push_back(make_damaging_beam(b.i, b.j, state(b.i), state(b.j), T(m.E0), T(m.nu),
-                                          T(b.radius), T(b.A_voronoi), params, m.shear_form));
+                                          T(b.radius), T(b.A_voronoi), p, m.shear_form));
       ++degree[b.i];
       ++degree[b.j];
     }
@@ -269,6 +288,8 @@ public:
   long steps() const { return steps_; }
   T dt() const { return dt_; }
   T dt_crit() const { return dt_crit_; }
+  /// Beams whose fracture energy was raised by snap_back_policy::raise_energy.
+  int raised_beams() const { return raised_beams_; }
   int broken_count() const {
     int k = 0;
     for (const auto& b : beams_) k += b.damage.broken;
@@ -466,6 +487,7 @@ private:
   double time_ = 0, external_work_ = 0, damping_work_ = 0, initial_energy_ = 0;
   long steps_ = 0;
   int parallel_threshold_ = 2048;
+  int raised_beams_ = 0;
 };
 
 }  // namespace lattice
