@@ -5,14 +5,14 @@
 //   single_beam_mixed_mode [--out DIR] [--steps N] [--betas N] [--quick] [--float]
 //
 // Writes DIR/single_beam.csv (beta,Gf_mixed,Gf_I_part,Gf_II_part,W_dissipated,W_I,W_II;
-// J/m^2 of beam section; beta = inf written as inf) and DIR/summary.json.
+// J/m^2 of beam section; beta = inf written as inf) and DIR/summary.json.  The
+// common options --seed, --elements, --threads and --vtk-every are accepted and
+// have no effect (one beam, no randomness): the summary lists them as unused.
 // scripts/plot_single_beam.py turns the CSV into single_beam.png.
 #include <dbm/verify/single_beam.hpp>
 
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
+#include "common/example_cli.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -23,19 +23,20 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"dbm single-beam mixed-mode check (paper 2.6, Fig. 5)"};
-  std::string out_dir = "results/single_beam";
+  dbm::examples::common_options opt;
   dbm::verify::single_beam_setup setup;
   int n_betas = 41;
-  bool quick = false, use_float = false;
-  app.add_option("--out", out_dir, "output directory")->capture_default_str();
+  bool use_float = false;
+  dbm::examples::add_common_options(app, opt, "results/single_beam",
+                                    "fewer increments (2000) and betas (31): runs in well under a second");
   app.add_option("--steps", setup.steps, "load increments to rupture")
       ->capture_default_str()->check(CLI::Range(100, 100000000));
   app.add_option("--betas", n_betas, "log-spaced beta values in [1e-3, 1e3], plus 0 and inf")
       ->capture_default_str()->check(CLI::Range(2, 100000));
-  app.add_flag("--quick", quick, "fewer increments (2000) and betas (31): runs in well under a second");
   app.add_flag("--float", use_float, "run the kernel in float instead of double");
   CLI11_PARSE(app, argc, argv);
-  if (quick) setup.steps = 2000, n_betas = 31;
+  const std::string& out_dir = opt.out;
+  if (opt.quick) setup.steps = 2000, n_betas = 31;
 
   std::vector<double> betas{0.0};
   for (int i = 0; i < n_betas; ++i) betas.push_back(std::pow(10.0, -3.0 + 6.0 * i / (n_betas - 1)));
@@ -47,7 +48,7 @@ int main(int argc, char** argv) {
   std::printf("damage law: G_f,I = %g J/m^2, eps_e,I = %g, alpha = %g; %d increments, %s\n",
               setup.G_f_I, setup.eps_e_I, setup.alpha, setup.steps, use_float ? "float" : "double");
 
-  const auto t0 = std::chrono::steady_clock::now();
+  dbm::examples::summary summary;  // wall_s from here
   std::filesystem::create_directories(out_dir);
   const std::string csv_path = out_dir + "/single_beam.csv";
   std::ofstream csv(csv_path);
@@ -72,22 +73,34 @@ int main(int argc, char** argv) {
                 r.Gf_I_part, r.Gf_II_part, r.W_dissipated, r.W_I, r.W_II,
                 r.W_dissipated / r.Gf_mixed);
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  csv.close();
+  if (!csv) {
+    std::fprintf(stderr, "writing %s failed\n", csv_path.c_str());
+    return 1;
+  }
 
-  nlohmann::json summary = {
-      {"elements", 2},
-      {"beams", 1},
-      {"steps", setup.steps},
-      {"betas", betas.size()},
-      {"scalar", use_float ? "float" : "double"},
-      {"beam", {{"L0_m", setup.L0}, {"radius_m", setup.radius}, {"E0_Pa", setup.E0},
-                {"nu", setup.nu}, {"A_voronoi_m2", area}}},
-      {"damage", {{"G_f_I_J_m2", setup.G_f_I}, {"eps_e_I", setup.eps_e_I}, {"alpha", setup.alpha}}},
-      {"all_broke", all_broke},
-      {"max_rel_dev_W_vs_predicted", worst_vs_predicted},
-      {"max_rel_dev_kernel_vs_work", worst_kernel},
-      {"wall_s", wall}};
-  std::ofstream(out_dir + "/summary.json") << summary.dump(2) << '\n';
+  std::vector<std::string> unused;
+  for (const char* o : {"--seed", "--elements", "--threads", "--vtk-every"}) {
+    unused.push_back(o);
+    if (app.count(o)) std::printf("note: %s has no effect on the single-beam check\n", o);
+  }
+  summary.set("elements", 2)
+      .set("beams", 1)
+      .set("steps", setup.steps)
+      .set("dt", nullptr)  // quasi-static load increments: no time step
+      .set("betas", betas.size())
+      .set("scalar", use_float ? "float" : "double")
+      .set("beam", nlohmann::json{{"L0_m", setup.L0}, {"radius_m", setup.radius}, {"E0_Pa", setup.E0},
+                                  {"nu", setup.nu}, {"A_voronoi_m2", area}})
+      .set("damage", nlohmann::json{{"G_f_I_J_m2", setup.G_f_I}, {"eps_e_I", setup.eps_e_I},
+                                    {"alpha", setup.alpha}})
+      .set("all_broke", all_broke)
+      .set("max_rel_dev_W_vs_predicted", worst_vs_predicted)
+      .set("max_rel_dev_kernel_vs_work", worst_kernel)
+      .set_options(opt)
+      .set("unused_options", unused);
+  summary.write(out_dir);
+  const double wall = summary.json()["wall_s"];
   std::printf("max |W / W_predicted - 1| = %.3e, max |kernel / work - 1| = %.3e, all broke: %s\n",
               worst_vs_predicted, worst_kernel, all_broke ? "yes" : "NO");
   std::printf("wrote %s and %s/summary.json (%.2f s)\n", csv_path.c_str(), out_dir.c_str(), wall);
