@@ -16,5 +16,13 @@ build/examples/single_beam_mixed_mode --out "$results/single_beam"
   "$results/single_beam/single_beam.png"
 
 echo
-echo "Results (CSV, summary.json, PNG) are in $(cd "$results" && pwd)/:"
+echo "== specimen lattice of the paper's cylinder (paper 3.2), with a VTK snapshot"
+build/examples/specimen_info --quick --vtk --out "$results/specimen"
+
+echo
+echo "== elastic calibration of r_mu and E_mu (paper 3.1, Table 3), 1700 elements"
+build/examples/calibrate --quick --out "$results/calibrate"
+
+echo
+echo "Results (CSV, summary.json, PNG, VTK) are in $(cd "$results" && pwd)/:"
 for d in "$results"/*/; do echo "  $d"; done
