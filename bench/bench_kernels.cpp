@@ -5,7 +5,7 @@
 // Each benchmark iteration runs the kernel over a batch of pre-generated inputs
 // (random mixities, openings from zero to past the cut-off) so that neither
 // constant folding nor a single well-predicted branch can flatter it.  The
-// counter ns_per_eval is wall time per kernel evaluation.
+// counter ns_per_eval is CPU time per kernel evaluation.
 #include <dbm/dbm.hpp>
 
 #include <benchmark/benchmark.h>
