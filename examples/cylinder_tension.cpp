@@ -10,7 +10,8 @@
 // layers.  The run stops when the stress has fallen below 1% of its peak (or at
 // --max-strain).  Writes DIR/stress_strain.csv, DIR/summary.json (peak_stress_Pa,
 // Gf_J_m2 = area under the stress-displacement curve), and with --vtk-every K
-// a VTK series DIR/vtk/lattice_*.vtp with .pvd collections.
+// a VTK series DIR/vtk/lattice_*.vtp with .pvd collections.  Exit status 0 after
+// complete failure, 2 if --max-strain came first, 1 on an error.
 #include <dbm/lattice.hpp>
 #include <dbm/lattice/specimen.hpp>
 

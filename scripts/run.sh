@@ -24,5 +24,11 @@ echo "== elastic calibration of r_mu and E_mu (paper 3.1, Table 3), 1700 element
 build/examples/calibrate --quick --out "$results/calibrate"
 
 echo
+echo "== cylinder in tension to failure (paper 3.2), quick size: 600 elements at 50 mm/s"
+build/examples/cylinder_tension --quick --vtk-every 5000 --out "$results/cylinder_tension"
+/usr/bin/python3 scripts/plot_stress_strain.py "$results/cylinder_tension/stress_strain.csv" \
+  "$results/cylinder_tension/stress_strain.png"
+
+echo
 echo "Results (CSV, summary.json, PNG, VTK) are in $(cd "$results" && pwd)/:"
 for d in "$results"/*/; do echo "  $d"; done
