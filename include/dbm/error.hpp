@@ -49,6 +49,21 @@ private:
   std::string admissible_;
 };
 
+/// Thrown when a run meets a NaN or an infinity: names the step, the element
+/// and the beam where it appeared (-1 where it does not apply).
+class numerical_error : public std::runtime_error {
+public:
+  numerical_error(const std::string& what, long step, int element, int beam)
+      : std::runtime_error(what), step_(step), element_(element), beam_(beam) {}
+  long step() const noexcept { return step_; }
+  int element() const noexcept { return element_; }
+  int beam() const noexcept { return beam_; }
+
+private:
+  long step_;
+  int element_, beam_;
+};
+
 namespace detail {
 
 /// The plain value of a scalar: arithmetic types, or types with .value()

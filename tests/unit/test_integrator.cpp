@@ -10,6 +10,9 @@
 #include <omp.h>
 #endif
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
 
 namespace {
@@ -265,4 +268,152 @@ TEST_CASE("snap-back policy raise_energy: the beams get the smallest admissible 
   m.damage.G_f_I = 60.0;  // admissible: nothing raised
   dbm::lattice::integrator<double> ok(g, m);
   CHECK(ok.raised_beams() == 0);
+}
+
+// ---- checkpoint, restart, non-finite values, long runs --------------------------
+
+namespace {
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("dbm_test_" + name)).string();
+}
+std::string slurp(const std::string& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+void spit(const std::string& p, const std::string& s) {
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << s;
+}
+}  // namespace
+
+TEST_CASE_TEMPLATE("restart from a checkpoint is bit-identical to the uninterrupted run", T, float,
+                   double) {
+  const dbm_test::grid_lattice g(3, 3, 6);
+  const std::string path = temp_path("restart.ckpt");
+  dbm::lattice::integrator<T> a(g, concrete());
+  tension(a, g, 2.0);
+  a.run(600);
+  a.save_checkpoint(path);
+  CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
+  a.run(500);
+  dbm::lattice::integrator<T> b(g, concrete());
+  tension(b, g, 2.0);
+  b.load_checkpoint(path);
+  CHECK(b.steps() == 600);
+  b.run(500);
+  CHECK(a.steps() == b.steps());
+  CHECK(a.time() == b.time());
+  for (int i = 0; i < a.element_count(); ++i) {
+    REQUIRE(a.positions()[i] == b.positions()[i]);
+    REQUIRE(a.velocities()[i] == b.velocities()[i]);
+    REQUIRE(a.orientations()[i].coeffs() == b.orientations()[i].coeffs());
+  }
+  int damaged = 0;
+  for (int k = 0; k < a.beam_count(); ++k) {
+    REQUIRE(a.beams()[k].damage.one_minus_D == b.beams()[k].damage.one_minus_D);
+    REQUIRE(a.beams()[k].dissipated_I == b.beams()[k].dissipated_I);
+    damaged += a.beams()[k].damage.one_minus_D < T(1);
+  }
+  CHECK(damaged > 0);
+  CHECK(a.energy().external_work == b.energy().external_work);
+  CHECK(a.imposed_displacement(1, dof::z) == b.imposed_displacement(1, dof::z));
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("checkpoints of another version, lattice, or a damaged file are refused") {
+  const dbm_test::grid_lattice g(3, 3, 4);
+  const std::string path = temp_path("refuse.ckpt"), bad = temp_path("refuse_bad.ckpt");
+  dbm::lattice::integrator<double> a(g, concrete());
+  tension(a, g, 2.0);
+  a.run(100);
+  a.save_checkpoint(path);
+  const std::string good = slurp(path);
+  auto refused = [&](const std::string& content, const char* why) {
+    spit(bad, content);
+    dbm::lattice::integrator<double> b(g, concrete());
+    tension(b, g, 2.0);
+    const auto before = b.positions();
+    try {
+      b.load_checkpoint(bad);
+      FAIL("accepted: ", why);
+    } catch (const std::runtime_error& e) {
+      CAPTURE(e.what());
+      CHECK(std::string(e.what()).find(why) != std::string::npos);
+    }
+    CHECK(b.positions() == before);  // unchanged
+    CHECK(b.steps() == 0);
+  };
+  std::string v = good;
+  v[8] = char(v[8] + 1);  // format version
+  refused(v, "format version");
+  refused(good.substr(0, good.size() / 2), "truncated");
+  std::string c = good;
+  c[good.size() / 2] = char(c[good.size() / 2] ^ 0x10);  // one bit of the state
+  refused(c, "checksum");
+  refused("not a checkpoint at all", "not a dbm checkpoint");
+  // Another lattice.
+  const dbm_test::grid_lattice other(3, 3, 5);
+  dbm::lattice::integrator<double> o(other, concrete());
+  tension(o, other, 2.0);
+  CHECK_THROWS_WITH_AS(o.load_checkpoint(path), doctest::Contains("another lattice"), std::runtime_error);
+  // A float lattice does not read a double checkpoint.
+  dbm::lattice::integrator<float> f(g, concrete());
+  tension(f, g, 2.0);
+  CHECK_THROWS_AS(f.load_checkpoint(path), std::runtime_error);
+  std::filesystem::remove(path);
+  std::filesystem::remove(bad);
+}
+
+TEST_CASE("a NaN stops the run, naming the step, the element and the last finite state") {
+  const dbm_test::grid_lattice g(3, 3, 4);
+  const std::string path = temp_path("nan.ckpt");
+  dbm::lattice::integrator<double> lat(g, concrete());
+  tension(lat, g, 2.0);
+  lat.set_checkpoint(path, 10);
+  lat.run(25);
+  lat.set_velocity(13, Eigen::Vector3d(std::nan(""), 0, 0), Eigen::Vector3d::Zero());
+  try {
+    lat.run(10);
+    FAIL("a NaN went through");
+  } catch (const dbm::numerical_error& e) {
+    const std::string w = e.what();
+    CAPTURE(w);
+    CHECK(e.step() == 26);
+    CHECK(e.element() >= 0);
+    CHECK(w.find("step 26") != std::string::npos);
+    CHECK(w.find("checkpoint '" + path + "' at step 20") != std::string::npos);
+  }
+  // The last finite state is on disk and loads.
+  dbm::lattice::integrator<double> back(g, concrete());
+  tension(back, g, 2.0);
+  back.load_checkpoint(path);
+  CHECK(back.steps() == 20);
+  for (const auto& x : back.positions()) CHECK(x.allFinite());
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("a damaged lattice held under constant load: no drift of D, no growth of energy") {
+  const dbm_test::grid_lattice g(3, 3, 6);
+  using M = dbm::model<fx::all | fx::damping>;
+  dbm::lattice::integrator<double, M> lat(g, concrete());
+  lat.set_damping(0.2);  // settles the dynamic overshoot of the hold
+  const auto [bottom, top] = tension(lat, g, 0.5);
+  // Pull into the softening regime (some damage, nothing broken), then hold.
+  while (lat.beam_count() > 0) {
+    lat.run(20);
+    int damaged = 0;
+    for (const auto& b : lat.beams()) damaged += b.damage.one_minus_D < 0.9;
+    if (damaged > 0) break;
+  }
+  REQUIRE(lat.broken_count() == 0);
+  lat.impose_velocity(top, dof::z, 0.0);
+  lat.run(20000);  // settle
+  std::vector<double> D0;
+  for (const auto& b : lat.beams()) D0.push_back(b.damage.one_minus_D);
+  const auto e0 = lat.energy();
+  lat.run(100000);
+  const auto e1 = lat.energy();
+  for (int k = 0; k < lat.beam_count(); ++k) REQUIRE(lat.beams()[k].damage.one_minus_D == D0[k]);
+  CHECK(e1.kinetic + e1.elastic <= (e0.kinetic + e0.elastic) * (1 + 1e-9));
+  CHECK(e1.dissipated == e0.dissipated);
+  CHECK(e1.external_work == e0.external_work);  // the supports are at rest
 }

@@ -29,7 +29,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <functional>
+#include <iterator>
+#include <sstream>
 #include <limits>
 #include <string>
 #include <utility>
@@ -230,6 +236,124 @@ public:
     impose();
     time_ += double(dt_);
     ++steps_;
+    if (checkpoint_every_ > 0 && steps_ % checkpoint_every_ == 0) {
+      save_checkpoint(checkpoint_path_);
+      checkpoint_step_ = steps_;
+    }
+  }
+
+  // ---- checkpoint and restart -------------------------------------------------
+
+  /// Format version of the checkpoint files this build writes and reads.
+  static constexpr std::uint32_t checkpoint_version = 1;
+
+  /// Writes the state (elements, beams' damage, step, time, energies, group
+  /// motions) to path: to path + ".tmp", then renamed, so an interruption never
+  /// leaves a truncated file.  The lattice itself (specimen, material, groups and
+  /// their imposed velocities, dt) is not in the file: restart by building the
+  /// same integrator and calling load_checkpoint; a fingerprint of the lattice
+  /// and dt refuses a checkpoint of another one.  A 64-bit checksum covers it all.
+  void save_checkpoint(const std::string& path) const {
+    // magic | version | payload size | payload | checksum of all before it
+    std::string payload;
+    put_value(payload, std::uint32_t(sizeof(T)));
+    put_value(payload, std::uint64_t(element_count()));
+    put_value(payload, std::uint64_t(beam_count()));
+    put_value(payload, std::uint64_t(group_count()));
+    put_value(payload, fingerprint());
+    put_value(payload, std::int64_t(steps_));
+    for (double v : {time_, external_work_, damping_work_, initial_energy_}) put_value(payload, v);
+    for (const auto* a : {&position_, &velocity_, &omega_, &force_, &torque_}) put_array(payload, *a);
+    for (const auto& q : orientation_) put(payload, q.coeffs().data(), 4 * sizeof(T));
+    for (const auto& b : beams_) {
+      put_value(payload, b.damage.one_minus_D);
+      put_value(payload, std::uint8_t(b.damage.broken));
+      put_value(payload, b.dissipated_I);
+      put_value(payload, b.dissipated_II);
+    }
+    for (const auto& g : groups_) {
+      put(payload, g.current.data(), sizeof g.current);
+      put(payload, g.displacement.data(), sizeof g.displacement);
+    }
+    std::string buf;
+    put(buf, checkpoint_magic, sizeof checkpoint_magic);
+    put_value(buf, checkpoint_version);
+    put_value(buf, std::uint64_t(payload.size()));
+    buf += payload;
+    put_value(buf, checksum(buf.data(), buf.size()));
+    const std::string tmp = path + ".tmp";
+    {
+      std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+      f.write(buf.data(), std::streamsize(buf.size()));
+      f.flush();
+      if (!f) throw std::runtime_error("dbm: cannot write checkpoint '" + tmp + "'");
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+      throw std::runtime_error("dbm: cannot rename checkpoint '" + tmp + "' to '" + path + "'");
+  }
+
+  /// Restores a state written by save_checkpoint into this integrator, which must
+  /// be built like the one that wrote it.  Refuses (std::runtime_error, saying
+  /// why) a file of another format version or scalar type, of another lattice,
+  /// truncated, or corrupted (checksum); the state is unchanged then.
+  void load_checkpoint(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) throw std::runtime_error("dbm: cannot open checkpoint '" + path + "'");
+    const std::string buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const std::string where = "dbm: checkpoint '" + path + "' ";
+    constexpr std::size_t head = sizeof checkpoint_magic + 4 + 8;
+    if (buf.size() < sizeof checkpoint_magic ||
+        std::memcmp(buf.data(), checkpoint_magic, sizeof checkpoint_magic) != 0)
+      throw std::runtime_error(where + "is not a dbm checkpoint");
+    if (buf.size() < head) throw std::runtime_error(where + "is truncated in its header");
+    std::size_t at = sizeof checkpoint_magic;
+    const auto version = get_value<std::uint32_t>(buf, at);
+    if (version != checkpoint_version)
+      throw std::runtime_error(where + "has format version " + std::to_string(version) +
+                               "; this build reads version " + std::to_string(checkpoint_version));
+    // File integrity first (size, checksum), then whether it is this lattice's.
+    const auto payload = get_value<std::uint64_t>(buf, at);
+    if (payload > buf.size() || buf.size() - head < payload + 8)
+      throw std::runtime_error(where + "is truncated: " + std::to_string(buf.size()) + " of " +
+                               std::to_string(head + payload + 8) + " bytes");
+    if (buf.size() != head + payload + 8)
+      throw std::runtime_error(where + "has " + std::to_string(buf.size() - head - payload - 8) +
+                               " trailing bytes");
+    if (peek_value<std::uint64_t>(buf, head + payload) != checksum(buf.data(), head + payload))
+      throw std::runtime_error(where + "is corrupted (checksum mismatch)");
+    const auto scalar_size = get_value<std::uint32_t>(buf, at);
+    const auto ne = get_value<std::uint64_t>(buf, at), nb = get_value<std::uint64_t>(buf, at),
+               ng = get_value<std::uint64_t>(buf, at), fp = get_value<std::uint64_t>(buf, at);
+    if (scalar_size != sizeof(T) || ne != std::uint64_t(element_count()) ||
+        nb != std::uint64_t(beam_count()) || ng != std::uint64_t(group_count()) ||
+        fp != fingerprint() || payload != payload_size())
+      throw std::runtime_error(where + "is of another lattice, scalar type, time step or group set (" +
+                               std::to_string(ne) + " elements, " + std::to_string(nb) + " beams, " +
+                               std::to_string(ng) + " groups, " + std::to_string(scalar_size) +
+                               "-byte scalars)");
+    steps_ = long(get_value<std::int64_t>(buf, at));
+    for (double* v : {&time_, &external_work_, &damping_work_, &initial_energy_}) *v = get_value<double>(buf, at);
+    for (auto* a : {&position_, &velocity_, &omega_, &force_, &torque_}) get_array(buf, at, *a);
+    for (auto& q : orientation_) get(buf, at, q.coeffs().data(), 4 * sizeof(T));
+    for (auto& b : beams_) {
+      b.damage.one_minus_D = get_value<T>(buf, at);
+      b.damage.broken = get_value<std::uint8_t>(buf, at) != 0;
+      b.dissipated_I = get_value<T>(buf, at);
+      b.dissipated_II = get_value<T>(buf, at);
+    }
+    for (auto& g : groups_) {
+      get(buf, at, g.current.data(), sizeof g.current);
+      get(buf, at, g.displacement.data(), sizeof g.displacement);
+    }
+    checkpoint_step_ = steps_;
+  }
+
+  /// Save a checkpoint to path every k steps (k = 0: never).  When a run then
+  /// meets a NaN, the error names this file and its step: the last finite state.
+  void set_checkpoint(const std::string& path, long every) {
+    if (every < 0) throw parameter_error("checkpoint every", double(every), ">= 0");
+    checkpoint_path_ = path;
+    checkpoint_every_ = every;
   }
 
   void run(long n) {
@@ -430,7 +554,8 @@ private:
       auto& beam = beams_[b];
       loads_[b] = update_beam<Model>(beam, state(beam.bond.i), state(beam.bond.j)).loads;
     }
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold_)
+    bool finite = true;
+#pragma omp parallel for schedule(static) reduction(&& : finite) if (n >= parallel_threshold_)
     for (int i = 0; i < n; ++i) {
       vec3<T> F = vec3<T>::Zero(), M = vec3<T>::Zero();
       for (int k = end_offset_[i]; k < end_offset_[i + 1]; ++k) {
@@ -440,7 +565,91 @@ private:
       }
       force_[i] = F;
       torque_[i] = M;
+      // A NaN anywhere upstream (positions, orientations, a beam) reaches the
+      // element sums: one check per element and step, no branch in the beam loop.
+      finite = finite && F.allFinite() && M.allFinite();
     }
+    if (!finite) report_non_finite();
+  }
+
+  /// Finds where the first non-finite value is and throws numerical_error.
+  [[noreturn]] void report_non_finite() const {
+    int e = 0;
+    while (e < element_count() && force_[e].allFinite() && torque_[e].allFinite()) ++e;
+    int beam = -1;
+    for (int k = end_offset_[e]; k < end_offset_[e + 1] && beam < 0; ++k) {
+      const auto& l = loads_[ends_[k] >> 1];
+      if (!(l.force_1.allFinite() && l.moment_1.allFinite() && l.force_2.allFinite() &&
+            l.moment_2.allFinite()))
+        beam = ends_[k] >> 1;
+    }
+    std::ostringstream os;
+    os.precision(17);
+    os << "dbm: non-finite load at step " << steps_ + 1 << " (time " << time_ << "): element " << e
+       << " (position " << position_[e].transpose() << ", velocity " << velocity_[e].transpose() << ")";
+    if (beam >= 0)
+      os << ", beam " << beam << " (elements " << beams_[beam].bond.i << "-" << beams_[beam].bond.j
+         << ", 1 - D = " << beams_[beam].damage.one_minus_D << ")";
+    if (checkpoint_every_ > 0 && checkpoint_step_ >= 0)
+      os << "; last finite state: checkpoint '" << checkpoint_path_ << "' at step " << checkpoint_step_;
+    else
+      os << "; no checkpoint was kept (set_checkpoint(path, every) keeps the last finite state)";
+    throw numerical_error(os.str(), steps_ + 1, e, beam);
+  }
+
+  // Checkpoint encoding: native byte order, raw scalars (bit-identical restart).
+  static constexpr char checkpoint_magic[8] = {'D', 'B', 'M', 'C', 'K', 'P', 'T', '\0'};
+  static void put(std::string& b, const void* p, std::size_t n) {
+    b.append(static_cast<const char*>(p), n);
+  }
+  template <class V>
+  static void put_value(std::string& b, const V& v) {
+    put(b, &v, sizeof v);
+  }
+  static void put_array(std::string& b, const std::vector<vec3<T>>& a) {
+    for (const auto& v : a) put(b, v.data(), 3 * sizeof(T));
+  }
+  static void get(const std::string& b, std::size_t& at, void* p, std::size_t n) {
+    std::memcpy(p, b.data() + at, n);
+    at += n;
+  }
+  template <class V>
+  static V peek_value(const std::string& b, std::size_t at) {
+    V v;
+    std::memcpy(&v, b.data() + at, sizeof v);
+    return v;
+  }
+  template <class V>
+  static V get_value(const std::string& b, std::size_t& at) {
+    V v;
+    get(b, at, &v, sizeof v);
+    return v;
+  }
+  static void get_array(const std::string& b, std::size_t& at, std::vector<vec3<T>>& a) {
+    for (auto& v : a) get(b, at, v.data(), 3 * sizeof(T));
+  }
+  /// FNV-1a, 64 bits.
+  static std::uint64_t checksum(const char* p, std::size_t n) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (std::size_t k = 0; k < n; ++k) h = (h ^ std::uint8_t(p[k])) * 1099511628211ull;
+    return h;
+  }
+  std::size_t payload_size() const {
+    const std::size_t n = std::size_t(element_count()), nb = std::size_t(beam_count());
+    return 4 + 4 * 8 + 8 + 4 * 8 + n * (15 + 4) * sizeof(T) + nb * (3 * sizeof(T) + 1) +
+           std::size_t(group_count()) * 12 * sizeof(double);
+  }
+  /// The lattice a checkpoint belongs to: topology, rest geometry, moduli, masses, dt.
+  std::uint64_t fingerprint() const {
+    std::string b;
+    put_value(b, dt_);
+    for (const auto& m : mass_) put_value(b, m);
+    for (const auto& x : beams_) {
+      put_value(b, x.bond.i), put_value(b, x.bond.j), put_value(b, x.bond.props.L0);
+      put_value(b, x.bond.props.radius), put_value(b, x.bond.props.E0), put_value(b, x.A_voronoi);
+      put_value(b, x.modes.G_f_I);
+    }
+    return checksum(b.data(), b.size());
   }
 
   /// Upper bound of the highest angular frequency of the linearised lattice by
@@ -486,6 +695,8 @@ private:
   T dt_{0}, dt_crit_{0}, damping_{0};
   double time_ = 0, external_work_ = 0, damping_work_ = 0, initial_energy_ = 0;
   long steps_ = 0;
+  std::string checkpoint_path_;
+  long checkpoint_every_ = 0, checkpoint_step_ = -1;
   int parallel_threshold_ = 2048;
   int raised_beams_ = 0;
 };
