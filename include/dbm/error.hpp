@@ -49,6 +49,14 @@ private:
   std::string admissible_;
 };
 
+/// Thrown for a file that cannot be written or read back: I/O failures, a
+/// checkpoint of another format or lattice, a truncated or corrupted file, and
+/// output that would contain a NaN or an infinity.  The message says which.
+class io_error : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Thrown when a run meets a NaN or an infinity: names the step, the element
 /// and the beam where it appeared (-1 where it does not apply).
 class numerical_error : public std::runtime_error {

@@ -286,48 +286,48 @@ public:
       std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
       f.write(buf.data(), std::streamsize(buf.size()));
       f.flush();
-      if (!f) throw std::runtime_error("dbm: cannot write checkpoint '" + tmp + "'");
+      if (!f) throw dbm::io_error("dbm: cannot write checkpoint '" + tmp + "'");
     }
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
-      throw std::runtime_error("dbm: cannot rename checkpoint '" + tmp + "' to '" + path + "'");
+      throw dbm::io_error("dbm: cannot rename checkpoint '" + tmp + "' to '" + path + "'");
   }
 
   /// Restores a state written by save_checkpoint into this integrator, which must
-  /// be built like the one that wrote it.  Refuses (std::runtime_error, saying
+  /// be built like the one that wrote it.  Refuses (dbm::io_error, saying
   /// why) a file of another format version or scalar type, of another lattice,
   /// truncated, or corrupted (checksum); the state is unchanged then.
   void load_checkpoint(const std::string& path) {
     std::ifstream f(path, std::ios::binary);
-    if (!f) throw std::runtime_error("dbm: cannot open checkpoint '" + path + "'");
+    if (!f) throw dbm::io_error("dbm: cannot open checkpoint '" + path + "'");
     const std::string buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
     const std::string where = "dbm: checkpoint '" + path + "' ";
     constexpr std::size_t head = sizeof checkpoint_magic + 4 + 8;
     if (buf.size() < sizeof checkpoint_magic ||
         std::memcmp(buf.data(), checkpoint_magic, sizeof checkpoint_magic) != 0)
-      throw std::runtime_error(where + "is not a dbm checkpoint");
-    if (buf.size() < head) throw std::runtime_error(where + "is truncated in its header");
+      throw dbm::io_error(where + "is not a dbm checkpoint");
+    if (buf.size() < head) throw dbm::io_error(where + "is truncated in its header");
     std::size_t at = sizeof checkpoint_magic;
     const auto version = get_value<std::uint32_t>(buf, at);
     if (version != checkpoint_version)
-      throw std::runtime_error(where + "has format version " + std::to_string(version) +
+      throw dbm::io_error(where + "has format version " + std::to_string(version) +
                                "; this build reads version " + std::to_string(checkpoint_version));
     // File integrity first (size, checksum), then whether it is this lattice's.
     const auto payload = get_value<std::uint64_t>(buf, at);
     if (payload > buf.size() || buf.size() - head < payload + 8)
-      throw std::runtime_error(where + "is truncated: " + std::to_string(buf.size()) + " of " +
+      throw dbm::io_error(where + "is truncated: " + std::to_string(buf.size()) + " of " +
                                std::to_string(head + payload + 8) + " bytes");
     if (buf.size() != head + payload + 8)
-      throw std::runtime_error(where + "has " + std::to_string(buf.size() - head - payload - 8) +
+      throw dbm::io_error(where + "has " + std::to_string(buf.size() - head - payload - 8) +
                                " trailing bytes");
     if (peek_value<std::uint64_t>(buf, head + payload) != checksum(buf.data(), head + payload))
-      throw std::runtime_error(where + "is corrupted (checksum mismatch)");
+      throw dbm::io_error(where + "is corrupted (checksum mismatch)");
     const auto scalar_size = get_value<std::uint32_t>(buf, at);
     const auto ne = get_value<std::uint64_t>(buf, at), nb = get_value<std::uint64_t>(buf, at),
                ng = get_value<std::uint64_t>(buf, at), fp = get_value<std::uint64_t>(buf, at);
     if (scalar_size != sizeof(T) || ne != std::uint64_t(element_count()) ||
         nb != std::uint64_t(beam_count()) || ng != std::uint64_t(group_count()) ||
         fp != fingerprint() || payload != payload_size())
-      throw std::runtime_error(where + "is of another lattice, scalar type, time step or group set (" +
+      throw dbm::io_error(where + "is of another lattice, scalar type, time step or group set (" +
                                std::to_string(ne) + " elements, " + std::to_string(nb) + " beams, " +
                                std::to_string(ng) + " groups, " + std::to_string(scalar_size) +
                                "-byte scalars)");

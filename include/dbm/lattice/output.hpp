@@ -23,6 +23,8 @@
 // they read back bit-identical.
 #pragma once
 
+#include <dbm/error.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -57,7 +59,7 @@ inline std::string format_value(double v) {
 /// element, beam or row.
 inline void require_finite(double v, const std::string& what, const std::string& where) {
   if (!std::isfinite(v))
-    throw std::runtime_error("dbm output: " + what + " of " + where + " is " + format_value(v) +
+    throw dbm::io_error("dbm output: " + what + " of " + where + " is " + format_value(v) +
                              "; refusing to write a non-finite value");
 }
 
@@ -141,13 +143,13 @@ inline void write_file_atomically(const std::string& path, const std::string& co
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("dbm output: cannot open '" + tmp + "' for writing");
+    if (!f) throw dbm::io_error("dbm output: cannot open '" + tmp + "' for writing");
     f.write(content.data(), static_cast<std::streamsize>(content.size()));
     f.close();
     if (!f) {
       std::error_code ignored;
       std::filesystem::remove(tmp, ignored);
-      throw std::runtime_error("dbm output: writing '" + tmp + "' failed (disk full?)");
+      throw dbm::io_error("dbm output: writing '" + tmp + "' failed (disk full?)");
     }
   }
   std::error_code ec;
@@ -155,7 +157,7 @@ inline void write_file_atomically(const std::string& path, const std::string& co
   if (ec) {
     std::error_code ignored;
     std::filesystem::remove(tmp, ignored);
-    throw std::runtime_error("dbm output: cannot rename '" + tmp + "' to '" + path +
+    throw dbm::io_error("dbm output: cannot rename '" + tmp + "' to '" + path +
                              "': " + ec.message());
   }
 }
@@ -296,7 +298,7 @@ public:
     namespace io = dbm::detail::io;
     io::require_finite(time, "time", "pvd entry " + std::to_string(entries_.size()));
     if (!entries_.empty() && !(time > entries_.back().first))
-      throw std::runtime_error("dbm pvd_writer: time " + io::format_value(time) +
+      throw dbm::io_error("dbm pvd_writer: time " + io::format_value(time) +
                                " is not after the previous entry's " +
                                io::format_value(entries_.back().first));
     entries_.emplace_back(time, filename);
@@ -382,7 +384,7 @@ public:
       throw std::invalid_argument("dbm csv_writer: flush_every = " + std::to_string(flush_every) +
                                   ", must be >= 1");
     file_.open(path_, std::ios::binary | std::ios::trunc);
-    if (!file_) throw std::runtime_error("dbm csv_writer: cannot open '" + path_ + "' for writing");
+    if (!file_) throw dbm::io_error("dbm csv_writer: cannot open '" + path_ + "' for writing");
     std::string header;
     for (std::size_t k = 0; k < columns_.size(); ++k) header += (k ? "," : "") + columns_[k];
     pending_ = header + '\n';
@@ -409,20 +411,20 @@ public:
 
   /// Writes the pending rows to the file now.
   void flush() {
-    if (!file_.is_open()) throw std::runtime_error("dbm csv_writer: '" + path_ + "' is closed");
+    if (!file_.is_open()) throw dbm::io_error("dbm csv_writer: '" + path_ + "' is closed");
     if (!pending_.empty()) {
       file_.write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
       pending_.clear();
       unflushed_ = 0;
     }
     file_.flush();
-    if (!file_) throw std::runtime_error("dbm csv_writer: writing '" + path_ + "' failed (disk full?)");
+    if (!file_) throw dbm::io_error("dbm csv_writer: writing '" + path_ + "' failed (disk full?)");
   }
 
   void close() {
     flush();
     file_.close();
-    if (!file_) throw std::runtime_error("dbm csv_writer: closing '" + path_ + "' failed");
+    if (!file_) throw dbm::io_error("dbm csv_writer: closing '" + path_ + "' failed");
   }
 
   const std::string& path() const { return path_; }
