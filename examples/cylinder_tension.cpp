@@ -10,7 +10,8 @@
 // layers.  The run stops when the stress has fallen below 1% of its peak (or at
 // --max-strain).  Writes DIR/stress_strain.csv, DIR/summary.json (peak_stress_Pa,
 // Gf_J_m2 = area under the stress-displacement curve), and with --vtk-every K
-// a VTK series DIR/vtk/lattice_*.vtp with .pvd collections.  Exit status 0 after
+// a VTK series DIR/vtk/lattice_*.vtp with .pvd collections; with
+// --checkpoint-every K the state every K steps in DIR/checkpoint.bin.  Exit status 0 after
 // complete failure, 2 if --max-strain came first, 1 on an error.
 #include <dbm/lattice.hpp>
 #include <dbm/lattice/specimen.hpp>
@@ -28,6 +29,7 @@ struct settings {
   double E_mu = 100.3e9, r_mu = 0.4286, nu_mu = 0.3;  // calibrated: docs/calibration.md
   double G_f = 50, eps_e = 8e-5, alpha = 8;            // paper 3.2
   double dt_ratio = 0.1, damping = 0, max_strain = 2e-3;
+  long checkpoint_every = 0;  // steps; 0: none
 };
 
 template <class Model>
@@ -59,6 +61,9 @@ int run(const dbm::examples::common_options& opt, const settings& st) {
     return z / double(g.size());
   };
   const double gauge = mean_z(top) - mean_z(bottom);
+  std::filesystem::create_directories(opt.out);
+  // The last finite state on disk: a NaN's error message names this file.
+  if (st.checkpoint_every > 0) lat.set_checkpoint(opt.out + "/checkpoint.bin", st.checkpoint_every);
   const double max_time = st.max_strain * gauge / st.speed;
   const long max_steps = long(max_time / double(lat.dt())) + 1;
   std::printf("cylinder R 35 mm x 70 mm: %d elements, %d beams (coordination %.2f), %d raised to the "
@@ -69,7 +74,6 @@ int run(const dbm::examples::common_options& opt, const settings& st) {
   std::printf("dt_crit = %.4g s, dt = %.4g s (ratio %g); speed %g m/s; at most %ld steps\n",
               double(lat.dt_crit()), double(lat.dt()), st.dt_ratio, st.speed, max_steps);
 
-  std::filesystem::create_directories(opt.out);
   lt::csv_writer csv(opt.out + "/stress_strain.csv",
                      {"step", "time_s", "strain", "stress_Pa", "displacement_m", "broken_beams",
                       "kinetic_J", "elastic_J", "dissipated_J", "damping_J", "external_work_J"},
@@ -136,6 +140,8 @@ int main(int argc, char** argv) {
   app.add_option("--dt-ratio", st.dt_ratio, "dt / dt_crit, in (0, 1)")->capture_default_str();
   app.add_option("--damping", st.damping, "local numerical damping in [0, 1) (0: off)")->capture_default_str();
   app.add_option("--max-strain", st.max_strain, "stop there if not failed")->capture_default_str();
+  app.add_option("--checkpoint-every", st.checkpoint_every, "write DIR/checkpoint.bin every K steps")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   const bool speed_given = app.count("--speed") > 0;
   if (opt.quick && !speed_given) st.speed = 0.05;
