@@ -259,12 +259,12 @@ beam_deformation<T> deformation(const beam_bond<T>& b, const element_state<T>& e
   using std::sqrt;
   using V = Eigen::Matrix<T, 3, 1>;
   using M = Eigen::Matrix<T, 3, 3>;
-  DBM_ASSERT(std::abs(detail::to_double(e1.orientation.squaredNorm()) - 1.0) < 1e-4);
-  DBM_ASSERT(std::abs(detail::to_double(e2.orientation.squaredNorm()) - 1.0) < 1e-4);
+  DBM_ASSERT(!(std::abs(detail::to_double(e1.orientation.squaredNorm()) - 1.0) >= 1e-4));
+  DBM_ASSERT(!(std::abs(detail::to_double(e2.orientation.squaredNorm()) - 1.0) >= 1e-4));
 
   const V d = e2.position - e1.position;
   const T L = sqrt(d.squaredNorm());
-  DBM_ASSERT(detail::to_double(L) > 0.0);
+  DBM_ASSERT(!(detail::to_double(L) <= 0.0));
   const V ex = d / L;
 
   const M f1 = (e1.orientation * b.rest_frame_1).toRotationMatrix();

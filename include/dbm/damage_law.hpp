@@ -63,7 +63,7 @@ template <class T>
 T undamaged_fraction(const mixed_mode_state<T>& m) {
   using std::max;
   const T lambda = softening_length(m);
-  DBM_ASSERT(lambda > T(0));
+  DBM_ASSERT(!(lambda <= T(0)));
   return detail::exponential_fraction(m, lambda, T(max(T(m.opening - m.elastic_limit), T(0))));
 }
 
@@ -74,7 +74,7 @@ damage_state<T> update_damage(const damage_state<T>& previous, const mixed_mode_
   using std::max;
   using std::min;
   const T lambda = softening_length(m);
-  DBM_ASSERT(lambda > T(0));
+  DBM_ASSERT(!(lambda <= T(0)));
   const T excess = max(T(m.opening - m.elastic_limit), T(0));
   // excess >= lambda ln(100)  <=>  delta~ >= delta~_u, without forming delta~_u.
   const bool cut = excess >= lambda * detail::ln_100<T>();

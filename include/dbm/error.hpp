@@ -4,7 +4,10 @@
 // builders, ...) validates its input and throws dbm::parameter_error whose
 // message names the parameter, its value and the admissible range.  The
 // per-step kernels do not re-check (hot path): they state their
-// preconditions and assert them in debug builds only (DBM_ASSERT).
+// preconditions and assert them in debug builds only (DBM_ASSERT).  The
+// assertions are written as "not violated" so that a NaN passes them: NaN is
+// not a programming error of the caller but a state to report, which the
+// integrator does with the step, element and beam (numerical_error).
 #pragma once
 
 #include <cassert>
