@@ -12,6 +12,7 @@ option(DBM_BUILD_TESTS "Build the dbm test suite" ${DBM_TOP_LEVEL})
 option(DBM_BUILD_BENCHMARKS "Build the dbm benchmarks (Google Benchmark)" ${DBM_TOP_LEVEL})
 option(DBM_BUILD_EXAMPLES "Build the dbm example programs" ${DBM_TOP_LEVEL})
 option(DBM_INSTALL "Generate the install target" ON)
+option(DBM_FUZZ "Build the libFuzzer targets and their short ctest runs (Clang only; docs/robustness.md)" OFF)
 
 include(GNUInstallDirs)
 
@@ -91,4 +92,16 @@ if(DBM_BUILD_BENCHMARKS)
 endif()
 if(DBM_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(DBM_FUZZ)
+  # libFuzzer ships with Clang only; a fuzz build is a build directory of its own.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR
+      "DBM_FUZZ=ON needs Clang (libFuzzer), but the C++ compiler is "
+      "${CMAKE_CXX_COMPILER_ID} (${CMAKE_CXX_COMPILER}). Configure a separate build "
+      "directory with Debian's clang, e.g. CXX=clang++-14 cmake -S . -B build-fuzz "
+      "-DDBM_FUZZ=ON (packages clang-14 libclang-rt-14-dev), or run scripts/test.sh --fuzz.")
+  endif()
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()

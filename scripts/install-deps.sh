@@ -11,6 +11,7 @@ packages=(
   libbenchmark-dev                  # benchmarks
   libcli11-dev nlohmann-json3-dev   # example programs: options, summary.json
   python3 python3-matplotlib python3-numpy  # PNG plots from the CSV files
+  clang-14 libclang-rt-14-dev       # fuzzing: libFuzzer and the sanitizer runtimes (test.sh --fuzz)
 )
 missing=()
 for p in "${packages[@]}"; do
