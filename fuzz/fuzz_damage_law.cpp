@@ -15,20 +15,9 @@ using dbm_fuzz::finite;
 template <class T>
 void run(dbm_fuzz::input& in) {
   constexpr double eps = dbm_fuzz::eps<T>();
-  const double L0 = in.log_uniform(1e-6, 1e3);
-  const dbm_fuzz::material<T> mat = dbm_fuzz::draw_material<T>(in, L0);
-  const auto form = in.flag() ? dbm::shear_stiffness_form::printed
-                              : dbm::shear_stiffness_form::euler_bernoulli;
-  dbm_fuzz::note("printed K_shear", form == dbm::shear_stiffness_form::printed);
-  dbm::pseudo_mode_constants<T> c;
-  try {
-    c = dbm::make_pseudo_mode_constants(
-        dbm::beam_section<T>{mat.L0, mat.radius, mat.E0, mat.nu, mat.A_voronoi},
-        dbm::make_damage_parameters(mat.G_f_I, mat.eps_e_I, mat.alpha), form);
-  } catch (const dbm::parameter_error&) {
-    return;  // a correct rejection: inadmissible, or a law that would snap back
-  }
-  DBM_FUZZ_REQUIRE(mat.poisoned < 0, {"accepted inadmissible parameter", mat.poisoned});
+  dbm_fuzz::admissible_beam<T> beam;
+  if (!dbm_fuzz::draw_constants(in, beam)) return;
+  const dbm::pseudo_mode_constants<T>& c = beam.constants;
 
   dbm::damage_state<T> state = dbm_fuzz::draw_damage_state<T>(in);
   const int steps = 1 + int(in.choice(64));
@@ -119,12 +108,4 @@ void run(dbm_fuzz::input& in) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  dbm_fuzz::context::get().clear();
-  dbm_fuzz::input in(data, size);
-  const bool single = in.flag();
-  dbm_fuzz::note("float", single);
-  if (single) run<float>(in);
-  else run<double>(in);
-  return 0;
-}
+DBM_FUZZ_ENTRY_FLOAT_DOUBLE(run)

@@ -368,4 +368,46 @@ dbm::damage_state<T> draw_damage_state(input& in) {
   return s;
 }
 
+/// A beam's material and its pseudo-mode constants drawn from the input: rest
+/// length log-uniform in [1e-6, 1e3], either K_shear form.  draw_constants
+/// returns false when set-up rejects them, a correct rejection (inadmissible, or
+/// a law that would snap back); accepting a poisoned parameter is a violation.
+template <class T>
+struct admissible_beam {
+  material<T> mat;
+  dbm::pseudo_mode_constants<T> constants;
+};
+
+template <class T>
+bool draw_constants(input& in, admissible_beam<T>& out) {
+  const double L0 = in.log_uniform(1e-6, 1e3);
+  out.mat = draw_material<T>(in, L0);
+  const material<T>& mat = out.mat;
+  const auto form = in.flag() ? dbm::shear_stiffness_form::printed
+                              : dbm::shear_stiffness_form::euler_bernoulli;
+  note("printed K_shear", form == dbm::shear_stiffness_form::printed);
+  try {
+    out.constants = dbm::make_pseudo_mode_constants(
+        dbm::beam_section<T>{mat.L0, mat.radius, mat.E0, mat.nu, mat.A_voronoi},
+        dbm::make_damage_parameters(mat.G_f_I, mat.eps_e_I, mat.alpha), form);
+  } catch (const dbm::parameter_error&) {
+    return false;
+  }
+  DBM_FUZZ_REQUIRE(mat.poisoned < 0, {"accepted inadmissible parameter", mat.poisoned});
+  return true;
+}
+
 }  // namespace dbm_fuzz
+
+/// The libFuzzer entry point of a target whose run<T>(input&) is templated on
+/// the scalar: the first flag of the input chooses float or double.
+#define DBM_FUZZ_ENTRY_FLOAT_DOUBLE(run)                                                \
+  extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) { \
+    dbm_fuzz::context::get().clear();                                                   \
+    dbm_fuzz::input in(data, size);                                                     \
+    const bool single = in.flag();                                                      \
+    dbm_fuzz::note("float", single);                                                    \
+    if (single) run<float>(in);                                                         \
+    else run<double>(in);                                                               \
+    return 0;                                                                           \
+  }

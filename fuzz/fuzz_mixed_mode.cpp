@@ -139,20 +139,10 @@ void check_mixed(const dbm::pseudo_mode_constants<T>& c, T K_II, T a, T b) {
 
 template <class T>
 void run(dbm_fuzz::input& in) {
-  const double L0 = in.log_uniform(1e-6, 1e3);
-  const dbm_fuzz::material<T> mat = dbm_fuzz::draw_material<T>(in, L0);
-  const auto form = in.flag() ? dbm::shear_stiffness_form::printed
-                              : dbm::shear_stiffness_form::euler_bernoulli;
-  dbm_fuzz::note("printed K_shear", form == dbm::shear_stiffness_form::printed);
-  dbm::pseudo_mode_constants<T> c;
-  try {
-    c = dbm::make_pseudo_mode_constants(
-        dbm::beam_section<T>{mat.L0, mat.radius, mat.E0, mat.nu, mat.A_voronoi},
-        dbm::make_damage_parameters(mat.G_f_I, mat.eps_e_I, mat.alpha), form);
-  } catch (const dbm::parameter_error&) {
-    return;  // a correct rejection: inadmissible, or a law that would snap back
-  }
-  DBM_FUZZ_REQUIRE(mat.poisoned < 0, {"accepted inadmissible parameter", mat.poisoned});
+  dbm_fuzz::admissible_beam<T> beam;
+  if (!dbm_fuzz::draw_constants(in, beam)) return;
+  const dbm_fuzz::material<T>& mat = beam.mat;
+  const dbm::pseudo_mode_constants<T>& c = beam.constants;
   DBM_FUZZ_REQUIRE(finite(c.K_I) && c.K_I > T(0) && finite(c.K_shear) && c.K_shear > T(0) &&
                        finite(c.K_bending) && c.K_bending > T(0) && finite(c.K_torsion) &&
                        c.K_torsion > T(0) && finite(c.delta_e_I) && c.delta_e_I > T(0) &&
@@ -216,12 +206,4 @@ void run(dbm_fuzz::input& in) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  dbm_fuzz::context::get().clear();
-  dbm_fuzz::input in(data, size);
-  const bool single = in.flag();
-  dbm_fuzz::note("float", single);
-  if (single) run<float>(in);
-  else run<double>(in);
-  return 0;
-}
+DBM_FUZZ_ENTRY_FLOAT_DOUBLE(run)

@@ -263,12 +263,4 @@ void run(dbm_fuzz::input& in) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  dbm_fuzz::context::get().clear();
-  dbm_fuzz::input in(data, size);
-  const bool single = in.flag();
-  dbm_fuzz::note("float", single);
-  if (single) run<float>(in);
-  else run<double>(in);
-  return 0;
-}
+DBM_FUZZ_ENTRY_FLOAT_DOUBLE(run)
