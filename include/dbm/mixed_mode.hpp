@@ -17,6 +17,7 @@
 #include <dbm/error.hpp>
 #include <dbm/pseudo_modes.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace dbm {
@@ -56,14 +57,21 @@ mixed_mode_state<T> mixed_mode(const T& a, const T& b, const T& K_I, const T& K_
   const T G_d = mode_I_dominant ? G_f_I : G_f_II;
   const T G_o = mode_I_dominant ? G_f_II : G_f_I;
 
-  const T k = K_o / K_d;
   const T r = de_d / de_o;  // de_d^2 / de_o^2 weighs the other mode's energy
   const T x = r * r * t2;
   const T denom = T(1) + x;
 
   mixed_mode_state<T> m;
   m.opening = big * sqrt(n2);
-  m.stiffness = K_d * sqrt((T(1) + k * k * t2) / n2);
+  // K~ = sqrt(K_d^2 + (K_o t)^2) / sqrt(n2), scaled by the larger term: no square
+  // of a stiffness and no stiffness ratio, which overflow in float for far
+  // apart K_I, K_II (the ratio times t = 0 would give NaN).
+  using std::max;
+  using std::min;
+  const T K_ot = K_o * t;
+  const T K_hi = max(K_d, K_ot);
+  const T q = K_hi > T(0) ? T(min(K_d, K_ot) / K_hi) : T(0);
+  m.stiffness = K_hi * sqrt((T(1) + q * q) / n2);
   m.elastic_limit = de_d * sqrt(n2 / denom);
   const T G_dom = G_d / denom;
   const T G_oth = G_o * x / denom;

@@ -213,12 +213,19 @@ pseudo_mode_openings<T> pseudo_modes(const pseudo_mode_constants<T>& c, const T&
   o.delta_sb = delta_sb;
   o.delta_t = c.radius * abs(theta_t);
   o.opening_II = o.delta_sb + o.delta_t;
-  // f_shear K_shear + f_bending K_bending, per unit of delta_sb / delta_II (eq 10).
+  // Eq 10 as nested convex combinations of weight fractions in [0, 1]:
+  //   k_sb = w_s K_shear + (1 - w_s) K_bending,   w_s = F_s / (F_s + F_b),
+  //   K_II = f_sb k_sb + (1 - f_sb) K_torsion,     f_sb = delta_sb / delta_II.
+  // No product of a force or an opening with a stiffness: nothing overflows or
+  // underflows for huge or subnormal forces and openings, and the result stays
+  // between the smallest and the largest of the three stiffnesses; a pure
+  // mechanism (w_s or f_sb exactly 0 or 1) gives its stiffness exactly.
   const T w = shear_force + bending_force;
-  const T k_sb = w > T(0) ? T((shear_force * c.K_shear + bending_force * c.K_bending) / w)
-                          : T(T(0.5) * (c.K_shear + c.K_bending));
-  o.K_II = o.opening_II > T(0) ? T((o.delta_sb * k_sb + o.delta_t * c.K_torsion) / o.opening_II)
-                               : c.K_bending;
+  const T w_s = w > T(0) ? T(shear_force / w) : T(0.5);
+  const T k_sb = w_s * c.K_shear + (T(1) - w_s) * c.K_bending;
+  const T f_sb = o.opening_II > T(0) ? T(o.delta_sb / o.opening_II) : T(1);
+  // b = 0 (no mode II* at all) takes K_bending (DESIGN 5).
+  o.K_II = o.opening_II > T(0) ? T(f_sb * k_sb + (T(1) - f_sb) * c.K_torsion) : c.K_bending;
   return o;
 }
 

@@ -124,6 +124,29 @@ TEST_CASE_TEMPLATE("tiny and huge magnitudes: finite, homogeneous of degree 0", 
   CHECK(m.stiffness == p.K_II);
 }
 
+TEST_CASE_TEMPLATE("far apart K_I and K_II: K~ finite and between them", T, float, double) {
+  // The stiffness is scaled by its larger term: no K^2 and no K_II / K_I,
+  // which overflow (and, times t = 0, give NaN) when the two are far apart.
+  const T eps = std::numeric_limits<T>::epsilon();
+  const T big = std::numeric_limits<T>::max() / 2, small = std::numeric_limits<T>::min();
+  const T de_I = T(1e-6), de_II = T(8e-6), G_I = T(50), G_II = T(400);
+  for (T K_I : {small, T(1), big})
+    for (T K_II : {small, T(1), big})
+      for (T a : {T(0), T(1e-30), T(1e-6), T(1)})
+        for (T b : {T(0), T(1e-30), T(1e-6), T(1)}) {
+          const auto m = dbm::mixed_mode(a, b, K_I, K_II, de_I, de_II, G_I, G_II);
+          CAPTURE(K_I);
+          CAPTURE(K_II);
+          CAPTURE(a);
+          CAPTURE(b);
+          CHECK(std::isfinite(m.stiffness));
+          CHECK(m.stiffness >= std::min(K_I, K_II) * (1 - 4 * eps));
+          CHECK(m.stiffness <= std::max(K_I, K_II) * (1 + 4 * eps));
+          if (b == T(0)) CHECK(m.stiffness == K_I);
+          if (a == T(0) && b > T(0)) CHECK(m.stiffness == K_II);
+        }
+}
+
 TEST_CASE_TEMPLATE("G~_f is monotone in beta and bounded by the pure energies (paper 2.6)", T,
                    float, double) {
   const law<T> p;

@@ -94,6 +94,35 @@ TEST_CASE_TEMPLATE("K_II weights of eq 10 and their guards", T, float, double) {
   }
 }
 
+TEST_CASE_TEMPLATE("K_II at the limits: huge, subnormal and zero forces and openings", T, float,
+                   double) {
+  // Eq 10 is evaluated on weight fractions: no force or opening multiplies a
+  // stiffness, so the limits keep K_II finite and within the three stiffnesses.
+  const auto c = dbm::make_pseudo_mode_constants(section<T>(), params<T>());
+  const T eps = std::numeric_limits<T>::epsilon();
+  const T lo = std::min({c.K_shear, c.K_bending, c.K_torsion});
+  const T hi = std::max({c.K_shear, c.K_bending, c.K_torsion});
+  const T big = std::numeric_limits<T>::max() / 4, sub = std::numeric_limits<T>::denorm_min();
+  const T tiny = std::numeric_limits<T>::min();
+  for (T dsb : {T(0), sub, tiny, T(1e-8), T(1), big})
+    for (T th : {T(0), sub, T(1e-8), T(1)})
+      for (T Fs : {T(0), sub, tiny, T(1), big})
+        for (T Fb : {T(0), sub, T(1), big}) {
+          const auto o = dbm::pseudo_modes(c, T(0), dsb, th, Fs, Fb);
+          CAPTURE(dsb);
+          CAPTURE(th);
+          CAPTURE(Fs);
+          CAPTURE(Fb);
+          CHECK(std::isfinite(o.K_II));
+          CHECK(o.K_II >= lo * (1 - 4 * eps));
+          CHECK(o.K_II <= hi * (1 + 4 * eps));
+        }
+  // A pure mechanism gives its stiffness exactly, whatever the magnitudes.
+  CHECK(dbm::pseudo_modes(c, T(0), big, T(0), big, T(0)).K_II == c.K_shear);
+  CHECK(dbm::pseudo_modes(c, T(0), sub, T(0), T(0), sub).K_II == c.K_bending);
+  CHECK(dbm::pseudo_modes(c, T(0), T(0), T(1), big, big).K_II == c.K_torsion);
+}
+
 TEST_CASE_TEMPLATE("unit invariance: SI and mm-tonne-s give the same damage and energies", T,
                    float, double) {
   // mm-tonne-s: lengths x1e3, stresses (Pa -> MPa) x1e-6, energies per area
