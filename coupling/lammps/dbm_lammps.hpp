@@ -1,0 +1,519 @@
+// dbm on LAMMPS: damaging beams evaluated in a `fix external` callback through
+// LAMMPS's C library API (lammps/library.h), on LAMMPS's MPI domain
+// decomposition, atom migration, ghost exchange and `fix nve/sphere` time
+// integration.  See docs/lammps.md.
+//
+// What lives where:
+//   * each element is a LAMMPS atom (atom_style sphere: x, v, omega, torque,
+//     rmass, radius); tag = element index + 1;
+//   * its orientation quaternion (w, x, y, z) in `d2_dbm_q` (fix property/atom,
+//     ghost yes), advanced here from omega: atom_style sphere has none;
+//   * each of its beams in a slot: `i2_dbm_link` (partner tag, the beam's slot
+//     in the partner, global beam id) and `d2_dbm_beam` (the damaging_beam:
+//     rest geometry, rest frames, pseudo-mode constants, damage state), both
+//     migrating with the atom.  A beam has one copy in each of its two atoms.
+//
+// One step, inside LAMMPS's velocity Verlet (fix nve/sphere has already done
+// the first half kick and the drift of x):
+//   1. q = exp(dt omega / 2) q for local and ghost atoms alike: ghost copies of
+//      property/atom values are refreshed only when ghosts are rebuilt, and the
+//      same arithmetic on the same omega (comm_modify vel yes) gives the owner's
+//      bits;
+//   2. every beam touching a local atom is evaluated by dbm::update_beam, in its
+//      canonical orientation (lower tag = element 1), from the local atom and
+//      the partner (local or ghost): the two ranks holding a beam do the same
+//      arithmetic on the same bits and evolve the same damage;
+//   3. each local atom sums its slots in slot order (independent of ranks and
+//      atom order) into fexternal (overwritten) and torque (added).
+// Ghost forces are never sent to their owners: a beam between atoms on two
+// ranks is evaluated on both, each keeping its own end.
+#pragma once
+
+#include <dbm/beam_update.hpp>
+#include <dbm/error.hpp>
+
+#include <mpi.h>
+#define LAMMPS_LIB_MPI
+#include <lammps/library.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace dbm {
+namespace lammps {
+
+/// Doubles per beam slot (layout: pack_beam()).
+inline constexpr int beam_slot_width = 26;
+/// Ints per beam slot: partner tag (0: empty slot), slot index of the beam in
+/// the partner, global beam id.
+inline constexpr int link_width = 3;
+
+/// The beam's set-up data and state as beam_slot_width doubles (element
+/// indices are not stored: the slot's link says who the partner is).
+inline void pack_beam(const damaging_beam<double>& b, double* s) {
+  const auto& p = b.bond.props;
+  const auto& m = b.modes;
+  const double v[beam_slot_width] = {
+      p.L0, p.radius, p.E0, p.nu,
+      b.bond.rest_frame_1.w(), b.bond.rest_frame_1.x(), b.bond.rest_frame_1.y(), b.bond.rest_frame_1.z(),
+      b.bond.rest_frame_2.w(), b.bond.rest_frame_2.x(), b.bond.rest_frame_2.y(), b.bond.rest_frame_2.z(),
+      b.A_voronoi,
+      m.K_I, m.K_shear, m.K_bending, m.K_torsion, m.delta_e_I, m.delta_e_II, m.G_f_I, m.G_f_II, m.radius,
+      b.damage.one_minus_D, b.damage.broken ? 1.0 : 0.0, b.dissipated_I, b.dissipated_II};
+  std::memcpy(s, v, sizeof v);
+}
+
+inline damaging_beam<double> unpack_beam(const double* s, int i, int j) {
+  damaging_beam<double> b;
+  b.bond.i = i;
+  b.bond.j = j;
+  b.bond.props = beam_properties<double>{s[0], s[1], s[2], s[3]};
+  b.bond.rest_frame_1 = Eigen::Quaterniond(s[4], s[5], s[6], s[7]);
+  b.bond.rest_frame_2 = Eigen::Quaterniond(s[8], s[9], s[10], s[11]);
+  b.A_voronoi = s[12];
+  b.modes = pseudo_mode_constants<double>{s[13], s[14], s[15], s[16], s[17], s[18], s[19], s[20], s[21]};
+  b.damage.one_minus_D = s[22];
+  b.damage.broken = s[23] != 0.0;
+  b.dissipated_I = s[24];
+  b.dissipated_II = s[25];
+  return b;
+}
+
+/// Only the state changes during a run: write it back.
+inline void store_beam_state(const damaging_beam<double>& b, double* s) {
+  s[22] = b.damage.one_minus_D;
+  s[23] = b.damage.broken ? 1.0 : 0.0;
+  s[24] = b.dissipated_I;
+  s[25] = b.dissipated_II;
+}
+
+/// exp(dt w / 2): the reference integrator's rotation increment (same
+/// arithmetic, so the same orientations for the same omega).
+inline Eigen::Quaterniond rotation_increment(const Eigen::Vector3d& w, double dt) {
+  const double n = std::sqrt(w.squaredNorm());
+  const double half = 0.5 * dt * n;
+  const double s = half > 1e-4 ? std::sin(half) / n : 0.5 * dt * (1.0 - half * half / 6.0);
+  return Eigen::Quaterniond(std::cos(half), s * w.x(), s * w.y(), s * w.z());
+}
+
+/// The coupling of one LAMMPS instance.  Use (every rank, same arguments):
+///   beam_coupling c(lmp, comm);
+///   ... units, atom_style sphere, boundary, create_box (any commands) ...
+///   c.define_storage(max_beams_per_atom);          // before atoms exist
+///   c.create_elements(position, mass, inertia, type);
+///   c.assign_beams(beams);                           // bond.i, bond.j = tag - 1
+///   c.attach(dt);                                    // fix external + callback
+///   ... fix nve/sphere, boundary conditions, run ...
+/// Model: the compile-time effects of dbm::update_beam (scene effects such as
+/// damping and planar are LAMMPS's business here and are ignored).
+template <class Model = model<>>
+class beam_coupling {
+public:
+  beam_coupling(void* lmp, MPI_Comm comm) : lmp_(lmp), comm_(comm) {
+    if (lmp_ == nullptr) throw parameter_error("LAMMPS handle", 0.0, "non-null");
+    if (lammps_extract_setting(lmp_, "tagint") != 4)
+      throw parameter_error("LAMMPS tagint size", double(lammps_extract_setting(lmp_, "tagint")),
+                            "4 bytes (a -DLAMMPS_SMALLBIG build, Debian's)");
+    if (lammps_extract_setting(lmp_, "sphere_flag") != 1)
+      throw parameter_error("LAMMPS atom style", 0.0, "sphere (omega, torque, radius, rmass)",
+                            ": run 'atom_style sphere' before making the coupling");
+    MPI_Comm_rank(comm_, &rank_);
+  }
+  beam_coupling(const beam_coupling&) = delete;
+  beam_coupling& operator=(const beam_coupling&) = delete;
+
+  /// Run a LAMMPS command; a failure becomes a dbm::io_error with LAMMPS's message.
+  void command(const std::string& c) {
+    lammps_command(lmp_, c.c_str());
+    if (lammps_has_error(lmp_)) {
+      char buf[1024] = {0};
+      lammps_get_last_error_message(lmp_, buf, sizeof buf);
+      throw io_error("LAMMPS command '" + c + "' failed: " + buf);
+    }
+  }
+
+  /// Per-atom storage: the quaternion (ghost yes: the partner's orientation is
+  /// read from ghosts) and max_beams slots (ghost no: only owners evaluate).
+  void define_storage(int max_beams) {
+    if (max_beams < 1) throw parameter_error("max_beams per atom", max_beams, ">= 1");
+    slots_ = max_beams;
+    command("fix dbm_q all property/atom d2_dbm_q 4 ghost yes");
+    command("fix dbm_beams all property/atom i2_dbm_link " + std::to_string(link_width * slots_) +
+            " d2_dbm_beam " + std::to_string(beam_slot_width * slots_) + " ghost no");
+  }
+
+  /// Creates element k as atom tag k + 1 of the given type, with its mass and
+  /// its (spherical) inertia: LAMMPS's I = 0.4 m r^2, so r is set from I.
+  /// The orientation starts at the identity.
+  void create_elements(const std::vector<Eigen::Vector3d>& position, const std::vector<double>& mass,
+                       const std::vector<double>& inertia, const std::vector<int>& type) {
+    const std::size_t n = position.size();
+    if (n < 2 || mass.size() != n || inertia.size() != n || type.size() != n)
+      throw parameter_error("elements", double(n), ">= 2, with as many masses, inertias and types");
+    std::vector<int> id(n);
+    std::vector<double> x(3 * n);
+    for (std::size_t k = 0; k < n; ++k) {
+      detail::require_positive("mass", mass[k]);
+      detail::require_positive("inertia", inertia[k]);
+      id[k] = int(k) + 1;
+      for (int d = 0; d < 3; ++d) x[3 * k + d] = position[k][d];
+    }
+    // Every rank passes the whole list; each keeps the atoms in its sub-domain.
+    const int created = lammps_create_atoms(lmp_, int(n), id.data(), type.data(), x.data(), nullptr,
+                                            nullptr, 1);
+    if (lammps_has_error(lmp_) || lammps_get_natoms(lmp_) != double(n))
+      throw io_error("LAMMPS created " + std::to_string(long(lammps_get_natoms(lmp_))) + " of " +
+                     std::to_string(n) + " atoms (this rank: " + std::to_string(created) +
+                     "): the box must contain every element");
+    natoms_ = int(n);
+    first_rank_.assign(n, 0);
+    {
+      std::vector<int> mine(n, 0);
+      const int nl = lammps_extract_setting(lmp_, "nlocal");
+      const int* t = static_cast<int*>(lammps_extract_atom(lmp_, "id"));
+      for (int a = 0; a < nl; ++a) mine[t[a] - 1] = rank_;
+      MPI_Allreduce(mine.data(), first_rank_.data(), int(n), MPI_INT, MPI_SUM, comm_);
+    }
+    const int nlocal = lammps_extract_setting(lmp_, "nlocal");
+    const int* tag = static_cast<int*>(lammps_extract_atom(lmp_, "id"));
+    double* rmass = static_cast<double*>(lammps_extract_atom(lmp_, "rmass"));
+    double* radius = static_cast<double*>(lammps_extract_atom(lmp_, "radius"));
+    double** q = static_cast<double**>(lammps_extract_atom(lmp_, "d2_dbm_q"));
+    if (q == nullptr) throw io_error("d2_dbm_q not found: call define_storage() first");
+    for (int a = 0; a < nlocal; ++a) {
+      const int k = tag[a] - 1;
+      rmass[a] = mass[k];
+      radius[a] = std::sqrt(inertia[k] / (0.4 * mass[k]));
+      q[a][0] = 1, q[a][1] = q[a][2] = q[a][3] = 0;
+    }
+  }
+
+  /// Puts every beam into the slots of its two atoms (the local ones).  Every
+  /// rank passes the whole list; bond.i < bond.j are element indices (tag - 1),
+  /// and the beams were made in that orientation (make_damaging_beam(i, j, ...)
+  /// with i < j): the canonical one, lower tag first.
+  void assign_beams(const std::vector<damaging_beam<double>>& beams) {
+    if (slots_ == 0) throw parameter_error("slots", 0.0, ">= 1", ": call define_storage() first");
+    std::vector<int> degree(natoms_, 0);
+    std::vector<int> slot_i(beams.size()), slot_j(beams.size());
+    max_length_ = 0;
+    for (std::size_t b = 0; b < beams.size(); ++b) {
+      const int i = beams[b].bond.i, j = beams[b].bond.j;
+      if (i < 0 || j >= natoms_ || !(i < j))
+        throw parameter_error("beam " + std::to_string(b) + " elements", double(i),
+                              "0 <= i < j < " + std::to_string(natoms_) + " (canonical: lower tag first)");
+      slot_i[b] = degree[i]++;
+      slot_j[b] = degree[j]++;
+      max_length_ = std::max(max_length_, beams[b].bond.props.L0);
+    }
+    for (int k = 0; k < natoms_; ++k)
+      if (degree[k] > slots_)
+        throw parameter_error("beams of element " + std::to_string(k), degree[k],
+                              "<= max_beams (" + std::to_string(slots_) + ") given to define_storage()");
+    beam_count_ = int(beams.size());
+    const int nlocal = lammps_extract_setting(lmp_, "nlocal");
+    const int* tag = static_cast<int*>(lammps_extract_atom(lmp_, "id"));
+    int** link = static_cast<int**>(lammps_extract_atom(lmp_, "i2_dbm_link"));
+    double** slot = static_cast<double**>(lammps_extract_atom(lmp_, "d2_dbm_beam"));
+    std::vector<int> local(natoms_, -1);
+    for (int a = 0; a < nlocal; ++a) local[tag[a] - 1] = a;
+    for (int a = 0; a < nlocal; ++a) {
+      std::fill(link[a], link[a] + link_width * slots_, 0);
+      std::fill(slot[a], slot[a] + beam_slot_width * slots_, 0.0);
+    }
+    for (std::size_t b = 0; b < beams.size(); ++b) {
+      const int i = beams[b].bond.i, j = beams[b].bond.j;
+      if (const int a = local[i]; a >= 0) {
+        int* l = link[a] + link_width * slot_i[b];
+        l[0] = j + 1, l[1] = slot_j[b], l[2] = int(b);
+        pack_beam(beams[b], slot[a] + beam_slot_width * slot_i[b]);
+      }
+      if (const int a = local[j]; a >= 0) {
+        int* l = link[a] + link_width * slot_j[b];
+        l[0] = i + 1, l[1] = slot_i[b], l[2] = int(b);
+        pack_beam(beams[b], slot[a] + beam_slot_width * slot_j[b]);
+      }
+    }
+  }
+
+  /// Longest rest length: `comm_modify cutoff` must exceed the longest current
+  /// beam plus the neighbour skin, or a partner may be missing from the ghosts.
+  double max_beam_length() const { return max_length_; }
+
+  /// Defines `fix <id> all external pf/callback 1 1` and hooks the beam loop
+  /// into it.  dt: LAMMPS's time step (the quaternion drift uses it).
+  void attach(double dt, const std::string& fix_id = "dbm_beams_force") {
+    detail::require_positive("dt", dt);
+    dt_ = dt;
+    command("fix " + fix_id + " all external pf/callback 1 1");
+    lammps_set_fix_external_callback(lmp_, fix_id.c_str(), &beam_coupling::callback, this);
+    last_step_ = long(*static_cast<int64_t*>(lammps_extract_global(lmp_, "ntimestep")));
+  }
+
+  /// Elements (tags - 1) whose beam force and moment are recorded at every
+  /// evaluation (for reactions): tracked_loads() returns them.
+  void track(std::vector<int> elements) {
+    for (int e : elements)
+      if (e < 0 || e >= natoms_)
+        throw parameter_error("tracked element", e, "[0, " + std::to_string(natoms_ - 1) + "]");
+    tracked_ = std::move(elements);
+    tracked_slot_.assign(natoms_, -1);
+    for (std::size_t k = 0; k < tracked_.size(); ++k) tracked_slot_[tracked_[k]] = int(k);
+    tracked_local_.assign(6 * tracked_.size(), 0.0);
+  }
+
+  /// Collective.  Beam force (0-2) and moment (3-5) on each tracked element at
+  /// the last evaluation, in track() order; exact whatever the rank count (one
+  /// rank contributes each value, the others add zeros).
+  std::vector<double> tracked_loads() const {
+    std::vector<double> out(tracked_local_.size(), 0.0);
+    MPI_Allreduce(tracked_local_.data(), out.data(), int(out.size()), MPI_DOUBLE, MPI_SUM, comm_);
+    return out;
+  }
+
+  /// Collective.  Broken beams (each counted by the owner of its lower tag).
+  long broken_count() const {
+    long here = 0;
+    for_each_owned_beam([&](int, const double* s) { here += s[23] != 0.0; });
+    long all = 0;
+    MPI_Allreduce(&here, &all, 1, MPI_LONG, MPI_SUM, comm_);
+    return all;
+  }
+
+  /// Collective.  Per beam (global id): 1 - D, broken, dissipated I*, II*
+  /// (4 values per beam), identical on every rank.
+  std::vector<double> beam_states() const {
+    std::vector<double> here(4 * std::size_t(beam_count_), 0.0), all(here.size());
+    for_each_owned_beam([&](int b, const double* s) {
+      for (int k = 0; k < 4; ++k) here[4 * std::size_t(b) + k] = s[22 + k];
+    });
+    MPI_Allreduce(here.data(), all.data(), int(all.size()), MPI_DOUBLE, MPI_SUM, comm_);
+    return all;
+  }
+
+  /// Collective.  Per element (tag - 1): x (3), v (3), omega (3), q (4).
+  std::vector<double> element_states() const {
+    const int nlocal = lammps_extract_setting(lmp_, "nlocal");
+    const int* tag = static_cast<int*>(lammps_extract_atom(lmp_, "id"));
+    double** x = static_cast<double**>(lammps_extract_atom(lmp_, "x"));
+    double** v = static_cast<double**>(lammps_extract_atom(lmp_, "v"));
+    double** w = static_cast<double**>(lammps_extract_atom(lmp_, "omega"));
+    double** q = static_cast<double**>(lammps_extract_atom(lmp_, "d2_dbm_q"));
+    std::vector<double> here(13 * std::size_t(natoms_), 0.0), all(here.size());
+    for (int a = 0; a < nlocal; ++a) {
+      double* o = here.data() + 13 * std::size_t(tag[a] - 1);
+      for (int d = 0; d < 3; ++d) o[d] = x[a][d], o[3 + d] = v[a][d], o[6 + d] = w[a][d];
+      for (int d = 0; d < 4; ++d) o[9 + d] = q[a][d];
+    }
+    MPI_Allreduce(here.data(), all.data(), int(all.size()), MPI_DOUBLE, MPI_SUM, comm_);
+    return all;
+  }
+
+  /// Collective.  Checks the per-atom beam slots against the beams given to
+  /// assign_beams() (topology, rest geometry and frames, constants) and the
+  /// mirror slots of beams whose two atoms are on one rank; returns the number
+  /// of inconsistent slots over all ranks (0: the storage survived migration).
+  long verify(const std::vector<damaging_beam<double>>& beams) const {
+    const int nlocal = lammps_extract_setting(lmp_, "nlocal");
+    const int* tag = static_cast<int*>(lammps_extract_atom(lmp_, "id"));
+    int** link = static_cast<int**>(lammps_extract_atom(lmp_, "i2_dbm_link"));
+    double** slot = static_cast<double**>(lammps_extract_atom(lmp_, "d2_dbm_beam"));
+    std::vector<int> local(std::size_t(natoms_) + 1, -1);
+    for (int a = 0; a < nlocal; ++a) local[tag[a]] = a;
+    long bad = 0, used = 0;
+    double ref[beam_slot_width];
+    for (int a = 0; a < nlocal; ++a)
+      for (int s = 0; s < slots_; ++s) {
+        const int* l = link[a] + link_width * s;
+        if (l[0] == 0) continue;
+        ++used;
+        const int b = l[2];
+        if (b < 0 || b >= int(beams.size())) { ++bad; continue; }
+        const int lo = std::min(tag[a], l[0]) - 1, hi = std::max(tag[a], l[0]) - 1;
+        pack_beam(beams[b], ref);
+        const double* own = slot[a] + beam_slot_width * s;
+        if (beams[b].bond.i != lo || beams[b].bond.j != hi ||
+            std::memcmp(own, ref, 22 * sizeof(double)) != 0) { ++bad; continue; }
+        const int p = local[l[0]];
+        if (p >= 0) {
+          const int* m = link[p] + link_width * l[1];
+          if (l[1] < 0 || l[1] >= slots_ || m[0] != tag[a] || m[2] != b) ++bad;
+        }
+      }
+    long out[2] = {bad, used}, all[2] = {0, 0};
+    MPI_Allreduce(out, all, 2, MPI_LONG, MPI_SUM, comm_);
+    if (all[1] != 2L * long(beams.size())) all[0] += std::abs(all[1] - 2L * long(beams.size()));
+    return all[0];
+  }
+
+  /// Collective.  Elements now owned by another rank than the one that created
+  /// them (atoms that migrated, with their quaternion and beams).
+  long migrated_count() const {
+    const int nlocal = lammps_extract_setting(lmp_, "nlocal");
+    const int* tag = static_cast<int*>(lammps_extract_atom(lmp_, "id"));
+    long here = 0, all = 0;
+    for (int a = 0; a < nlocal; ++a) here += first_rank_[tag[a] - 1] != rank_;
+    MPI_Allreduce(&here, &all, 1, MPI_LONG, MPI_SUM, comm_);
+    return all;
+  }
+
+  /// Beam evaluations done on this rank in time steps so far (not counting the
+  /// set-up of each run): a beam with both atoms local counts once, one split
+  /// between two ranks once on each.
+  long evaluations() const { return evaluations_; }
+  int beam_count() const { return beam_count_; }
+  int element_count() const { return natoms_; }
+
+private:
+  template <class F>
+  void for_each_owned_beam(F&& f) const {
+    const int nlocal = lammps_extract_setting(lmp_, "nlocal");
+    const int* tag = static_cast<int*>(lammps_extract_atom(lmp_, "id"));
+    int** link = static_cast<int**>(lammps_extract_atom(lmp_, "i2_dbm_link"));
+    double** slot = static_cast<double**>(lammps_extract_atom(lmp_, "d2_dbm_beam"));
+    for (int a = 0; a < nlocal; ++a)
+      for (int s = 0; s < slots_; ++s) {
+        const int* l = link[a] + link_width * s;
+        if (l[0] > tag[a]) f(l[2], slot[a] + beam_slot_width * s);
+      }
+  }
+
+  [[noreturn]] void abort_run(const std::string& message) const {
+    // Inside LAMMPS's time step: an exception cannot cross the C callback
+    // safely, so say what happened and stop every rank.
+    std::fprintf(stderr, "dbm::lammps (rank %d): %s\n", rank_, message.c_str());
+    std::fflush(stderr);
+    MPI_Abort(comm_, 1);
+    std::abort();
+  }
+
+  static void callback(void* self, int64_t step, int nlocal, int* /*ids*/, double** /*x*/,
+                       double** fexternal) {
+    static_cast<beam_coupling*>(self)->evaluate(long(step), nlocal, fexternal);
+  }
+
+  void evaluate(long step, int nlocal, double** fext) {
+    const int nall = nlocal + lammps_extract_setting(lmp_, "nghost");
+    const int* tag = static_cast<int*>(lammps_extract_atom(lmp_, "id"));
+    double** x = static_cast<double**>(lammps_extract_atom(lmp_, "x"));
+    double** omega = static_cast<double**>(lammps_extract_atom(lmp_, "omega"));
+    double** torque = static_cast<double**>(lammps_extract_atom(lmp_, "torque"));
+    double** q = static_cast<double**>(lammps_extract_atom(lmp_, "d2_dbm_q"));
+    int** link = static_cast<int**>(lammps_extract_atom(lmp_, "i2_dbm_link"));
+    double** slot = static_cast<double**>(lammps_extract_atom(lmp_, "d2_dbm_beam"));
+
+    // The callback also runs at each run's set-up with the last step's number:
+    // the state is then already that step's, only the forces are needed again.
+    const bool new_step = step > last_step_;
+    if (new_step) {
+      last_step_ = step;
+      for (int a = 0; a < nall; ++a) {
+        const Eigen::Quaterniond dq = rotation_increment(Eigen::Vector3d(omega[a][0], omega[a][1], omega[a][2]), dt_);
+        Eigen::Quaterniond qa = dq * Eigen::Quaterniond(q[a][0], q[a][1], q[a][2], q[a][3]);
+        qa.normalize();
+        q[a][0] = qa.w(), q[a][1] = qa.x(), q[a][2] = qa.y(), q[a][3] = qa.z();
+      }
+    }
+
+    // Tag -> index, local atoms first (no lammps_map_atom in this LAMMPS).
+    index_.assign(std::size_t(natoms_) + 1, -1);
+    for (int a = 0; a < nall; ++a)
+      if (index_[tag[a]] < 0) index_[tag[a]] = a;
+
+    loads_.assign(std::size_t(nlocal) * slots_ * 6, 0.0);
+    // Atoms that left this rank must not leave their old values behind.
+    std::fill(tracked_local_.begin(), tracked_local_.end(), 0.0);
+    auto state = [&](int a) {
+      return element_state<double>{Eigen::Vector3d(x[a][0], x[a][1], x[a][2]),
+                                   Eigen::Quaterniond(q[a][0], q[a][1], q[a][2], q[a][3])};
+    };
+    for (int a = 0; a < nlocal; ++a) {
+      for (int s = 0; s < slots_; ++s) {
+        const int* l = link[a] + link_width * s;
+        const int partner_tag = l[0];
+        if (partner_tag == 0) continue;
+        const int p = index_[partner_tag];
+        if (p < 0) {
+          std::ostringstream os;
+          os << "step " << step << ": beam " << l[2] << " (tags " << tag[a] << "-" << partner_tag
+             << "): atom " << partner_tag << " is neither local nor a ghost here; comm_modify "
+             << "cutoff must exceed the longest beam (rest length " << max_length_ << ") plus the skin";
+          abort_run(os.str());
+        }
+        const bool a_first = tag[a] < partner_tag;
+        const bool partner_local = p < nlocal;
+        // Both ends here: the lower tag evaluates once for the two.
+        if (partner_local && !a_first) continue;
+        double* own = slot[a] + beam_slot_width * s;
+        const int e1 = a_first ? a : p, e2 = a_first ? p : a;
+        damaging_beam<double> beam = unpack_beam(own, tag[e1] - 1, tag[e2] - 1);
+        const beam_end_loads<double> out = update_beam<Model>(beam, state(e1), state(e2)).loads;
+        if (new_step) ++evaluations_;
+        if (new_step) store_beam_state(beam, own);
+        const Eigen::Vector3d& fa = a_first ? out.force_1 : out.force_2;
+        const Eigen::Vector3d& ma = a_first ? out.moment_1 : out.moment_2;
+        double* la = &loads_[(std::size_t(a) * slots_ + s) * 6];
+        for (int d = 0; d < 3; ++d) la[d] = fa[d], la[3 + d] = ma[d];
+        if (partner_local) {
+          const int ps = l[1];
+          if (new_step) store_beam_state(beam, slot[p] + beam_slot_width * ps);
+          double* lp = &loads_[(std::size_t(p) * slots_ + ps) * 6];
+          for (int d = 0; d < 3; ++d) lp[d] = out.force_2[d], lp[3 + d] = out.moment_2[d];
+        }
+      }
+    }
+
+    // Per atom, its slots in slot order: the same sum on any number of ranks.
+    bool finite = true;
+    for (int a = 0; a < nlocal; ++a) {
+      Eigen::Vector3d F = Eigen::Vector3d::Zero(), M = Eigen::Vector3d::Zero();
+      for (int s = 0; s < slots_; ++s) {
+        const double* la = &loads_[(std::size_t(a) * slots_ + s) * 6];
+        F += Eigen::Vector3d(la[0], la[1], la[2]);
+        M += Eigen::Vector3d(la[3], la[4], la[5]);
+      }
+      if (!(F.allFinite() && M.allFinite())) finite = false;
+      for (int d = 0; d < 3; ++d) {
+        fext[a][d] = F[d];  // fix external keeps its old values otherwise
+        torque[a][d] += M[d];
+      }
+      if (!tracked_.empty()) {
+        const int k = tracked_slot_[tag[a] - 1];
+        if (k >= 0)
+          for (int d = 0; d < 3; ++d) tracked_local_[6 * k + d] = F[d], tracked_local_[6 * k + 3 + d] = M[d];
+      }
+    }
+    if (!finite) {
+      int a = 0;
+      for (; a < nlocal; ++a)
+        if (!(std::isfinite(fext[a][0]) && std::isfinite(fext[a][1]) && std::isfinite(fext[a][2]) &&
+              std::isfinite(torque[a][0]) && std::isfinite(torque[a][1]) && std::isfinite(torque[a][2])))
+          break;
+      std::ostringstream os;
+      os.precision(17);
+      os << "non-finite load at step " << step << " on element " << tag[a] - 1 << " (position "
+         << x[a][0] << " " << x[a][1] << " " << x[a][2] << ")";
+      abort_run(os.str());
+    }
+  }
+
+  void* lmp_;
+  MPI_Comm comm_;
+  int rank_ = 0, slots_ = 0, natoms_ = 0, beam_count_ = 0;
+  double dt_ = 0, max_length_ = 0;
+  long last_step_ = 0, evaluations_ = 0;
+  std::vector<int> index_, tracked_, tracked_slot_;
+  std::vector<double> loads_, tracked_local_;
+  std::vector<int> first_rank_;  ///< per element, the rank that created it
+};
+
+}  // namespace lammps
+}  // namespace dbm
