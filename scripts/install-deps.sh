@@ -12,6 +12,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev   # example programs: options, summary.json
   python3 python3-matplotlib python3-numpy  # PNG plots from the CSV files
   clang-14 libclang-rt-14-dev       # fuzzing: libFuzzer and the sanitizer runtimes (test.sh --fuzz)
+  lammps liblammps-dev libopenmpi-dev openmpi-bin  # lammps_tension: dbm on LAMMPS's MPI engine (docs/lammps.md)
 )
 missing=()
 for p in "${packages[@]}"; do
