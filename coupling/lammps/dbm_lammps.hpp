@@ -43,6 +43,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -104,6 +105,18 @@ inline Eigen::Quaterniond rotation_increment(const Eigen::Vector3d& w, double dt
   return Eigen::Quaterniond(std::cos(half), s * w.x(), s * w.y(), s * w.z());
 }
 
+/// Runs one LAMMPS command; a failure becomes a dbm::io_error with LAMMPS's
+/// message when LAMMPS is built with exceptions (LAMMPS_EXCEPTIONS).  Debian's
+/// is not: there LAMMPS itself prints the error (screen, log) and exits.
+inline void command(void* lmp, const std::string& c) {
+  lammps_command(lmp, c.c_str());
+  if (lammps_has_error(lmp)) {
+    char buf[1024] = {0};
+    lammps_get_last_error_message(lmp, buf, sizeof buf);
+    throw io_error("LAMMPS command '" + c + "' failed: " + buf);
+  }
+}
+
 /// The coupling of one LAMMPS instance.  Use (every rank, same arguments):
 ///   beam_coupling c(lmp, comm);
 ///   ... units, atom_style sphere, boundary, create_box (any commands) ...
@@ -130,15 +143,7 @@ public:
   beam_coupling(const beam_coupling&) = delete;
   beam_coupling& operator=(const beam_coupling&) = delete;
 
-  /// Run a LAMMPS command; a failure becomes a dbm::io_error with LAMMPS's message.
-  void command(const std::string& c) {
-    lammps_command(lmp_, c.c_str());
-    if (lammps_has_error(lmp_)) {
-      char buf[1024] = {0};
-      lammps_get_last_error_message(lmp_, buf, sizeof buf);
-      throw io_error("LAMMPS command '" + c + "' failed: " + buf);
-    }
-  }
+  void command(const std::string& c) { lammps::command(lmp_, c); }
 
   /// Per-atom storage: the quaternion (ghost yes: the partner's orientation is
   /// read from ghosts) and max_beams slots (ghost no: only owners evaluate).
@@ -369,6 +374,11 @@ public:
   /// set-up of each run): a beam with both atoms local counts once, one split
   /// between two ranks once on each.
   long evaluations() const { return evaluations_; }
+  /// Wall time spent in the callback on this rank (quaternions, beams, sums).
+  double callback_seconds() const { return callback_seconds_; }
+  /// The same in processor time (what this rank computed, not the time it
+  /// was waiting for a core on a shared machine).
+  double callback_cpu_seconds() const { return callback_cpu_seconds_; }
   int beam_count() const { return beam_count_; }
   int element_count() const { return natoms_; }
 
@@ -397,7 +407,12 @@ private:
 
   static void callback(void* self, int64_t step, int nlocal, int* /*ids*/, double** /*x*/,
                        double** fexternal) {
-    static_cast<beam_coupling*>(self)->evaluate(long(step), nlocal, fexternal);
+    auto* c = static_cast<beam_coupling*>(self);
+    const double t0 = MPI_Wtime();
+    const std::clock_t c0 = std::clock();
+    c->evaluate(long(step), nlocal, fexternal);
+    c->callback_seconds_ += MPI_Wtime() - t0;
+    c->callback_cpu_seconds_ += double(std::clock() - c0) / CLOCKS_PER_SEC;
   }
 
   void evaluate(long step, int nlocal, double** fext) {
@@ -508,7 +523,7 @@ private:
   void* lmp_;
   MPI_Comm comm_;
   int rank_ = 0, slots_ = 0, natoms_ = 0, beam_count_ = 0;
-  double dt_ = 0, max_length_ = 0;
+  double dt_ = 0, max_length_ = 0, callback_seconds_ = 0, callback_cpu_seconds_ = 0;
   long last_step_ = 0, evaluations_ = 0;
   std::vector<int> index_, tracked_, tracked_slot_;
   std::vector<double> loads_, tracked_local_;

@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -154,6 +155,7 @@ int run_reference(const settings& st) {
   std::printf("reference integrator: %d elements, %d beams, dt = %.4g s, at most %ld steps\n",
               p.s.element_count(), p.s.beam_count(), double(lat.dt()), max_steps);
   const double t0 = MPI_Wtime();
+  const std::clock_t c0 = std::clock();
   while (lat.steps() < max_steps) {
     lat.run(every);
     const double u = lat.imposed_displacement(gt, lt::dof::z) - lat.imposed_displacement(gb, lt::dof::z);
@@ -161,6 +163,7 @@ int run_reference(const settings& st) {
     if (c.add(lat.steps(), lat.time(), u, stress, u / p.gauge, lat.broken_count())) break;
   }
   const double wall = MPI_Wtime() - t0;
+  const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
   std::vector<double> elements(13 * std::size_t(lat.element_count())), beams;
   for (int i = 0; i < lat.element_count(); ++i) {
     double* o = &elements[13 * std::size_t(i)];
@@ -179,6 +182,7 @@ int run_reference(const settings& st) {
   j["broken_beams"] = lat.broken_count();
   j["wall_s"] = wall;
   j["ns_per_atom_step"] = 1e9 * wall / (double(p.s.element_count()) * double(lat.steps()));
+  j["cpu_ns_per_atom_step"] = 1e9 * cpu / (double(p.s.element_count()) * double(lat.steps()));
   write_summary(st.out, j);
   std::printf("peak stress %.6g Pa at strain %.4g; G_f = %.4g J/m^2; %s after %ld steps (%d broken); %.3f s\n",
               c.peak, c.peak_strain, c.work_per_area, c.failed ? "complete failure" : "NOT failed",
@@ -203,6 +207,9 @@ int run_lammps(const settings& st, int rank, int ranks) {
   if (rank == 0) std::filesystem::create_directories(st.out);
   MPI_Barrier(MPI_COMM_WORLD);
   const std::string log = st.out + "/log.lammps";
+  // Debian's LAMMPS is built without exceptions: a failing command ends the
+  // process, with LAMMPS's message in the log only (the screen is off).
+  if (rank == 0) std::printf("LAMMPS log (and errors): %s\n", log.c_str());
   std::vector<std::string> args{"lammps_tension", "-screen", "none", "-log", log, "-nocite"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -210,14 +217,7 @@ int run_lammps(const settings& st, int rank, int ranks) {
   if (lmp == nullptr) throw dbm::io_error("lammps_open failed (see " + log + ")");
   // lammps_close at every exit, error or not.
   std::unique_ptr<void, void (*)(void*)> guard(lmp, [](void* h) { lammps_close(h); });
-  auto cmd = [&](const std::string& c) {
-    lammps_command(lmp, c.c_str());
-    if (lammps_has_error(lmp)) {
-      char buf[1024] = {0};
-      lammps_get_last_error_message(lmp, buf, sizeof buf);
-      throw dbm::io_error("LAMMPS command '" + c + "' failed: " + buf);
-    }
-  };
+  auto cmd = [&](const std::string& c) { dbm::lammps::command(lmp, c); };
   cmd("units si");
   cmd("atom_style sphere");
   cmd("dimension 3");
@@ -275,6 +275,7 @@ int run_lammps(const settings& st, int rank, int ranks) {
   bool stop = false;
   MPI_Barrier(MPI_COMM_WORLD);
   const double t0 = MPI_Wtime();
+  const std::clock_t c0 = std::clock();
   while (steps < max_steps && !stop) {
     cmd("run " + std::to_string(every) + (steps == 0 ? "" : " pre no post no"));
     for (long k = 0; k < every; ++k) motion.step(dt, v_top, v_bottom);
@@ -294,8 +295,15 @@ int run_lammps(const settings& st, int rank, int ranks) {
     stop = s != 0;
   }
   const double wall = MPI_Wtime() - t0;
+  // Processor time summed over the ranks: the cost, whatever else the machine runs.
+  double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC, all_cpu = 0;
+  MPI_Reduce(&cpu, &all_cpu, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
+  double callback_cpu = coupling.callback_cpu_seconds(), all_callback_cpu = 0;
+  MPI_Reduce(&callback_cpu, &all_callback_cpu, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
   long evaluations = coupling.evaluations(), all_evaluations = 0;
   MPI_Reduce(&evaluations, &all_evaluations, 1, MPI_LONG, MPI_SUM, 0, MPI_COMM_WORLD);
+  double callback_s = coupling.callback_seconds(), max_callback_s = 0;
+  MPI_Reduce(&callback_s, &max_callback_s, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
   const std::vector<double> elements = coupling.element_states();
   const std::vector<double> beams = coupling.beam_states();
   const long broken = coupling.broken_count();
@@ -316,6 +324,10 @@ int run_lammps(const settings& st, int rank, int ranks) {
     j["core_ns_per_atom_step"] = 1e9 * wall * ranks / (double(n) * double(steps));
     // Evaluations per beam and step: 1 on one rank; more when beams span ranks.
     j["evaluations_per_beam_step"] = double(all_evaluations) / (double(p.s.beam_count()) * double(steps));
+    j["cpu_ns_per_atom_step"] = 1e9 * all_cpu / (double(n) * double(steps));
+    j["callback_cpu_ns_per_atom_step"] = 1e9 * all_callback_cpu / (double(n) * double(steps));
+    j["callback_s"] = max_callback_s;  // slowest rank
+    j["callback_ns_per_atom_step"] = 1e9 * max_callback_s / (double(n) * double(steps));
     j["skin_m"] = skin;
     j["migrated_elements"] = migrated;
     j["inconsistent_slots"] = inconsistent;
