@@ -45,7 +45,9 @@ mixed_mode_state<T> mixed_mode(const T& a, const T& b, const T& K_I, const T& K_
   const bool mode_I_dominant = !(b > a);  // also for a = b = 0
   const T big = mode_I_dominant ? a : b;
   const T small = mode_I_dominant ? b : a;
-  const T t = big > T(0) ? T(small / big) : T(0);
+  // Selects between computed values (safe denominators): vectorises in loops.
+  const T ratio = small / (big > T(0) ? big : T(1));
+  const T t = big > T(0) ? ratio : T(0);
   const T t2 = t * t;
   const T n2 = T(1) + t2;  // (a^2 + b^2) / big^2, in [1, 2]
 
@@ -70,7 +72,8 @@ mixed_mode_state<T> mixed_mode(const T& a, const T& b, const T& K_I, const T& K_
   using std::min;
   const T K_ot = K_o * t;
   const T K_hi = max(K_d, K_ot);
-  const T q = K_hi > T(0) ? T(min(K_d, K_ot) / K_hi) : T(0);
+  const T q_ratio = min(K_d, K_ot) / (K_hi > T(0) ? K_hi : T(1));
+  const T q = K_hi > T(0) ? q_ratio : T(0);
   m.stiffness = K_hi * sqrt((T(1) + q * q) / n2);
   m.elastic_limit = de_d * sqrt(n2 / denom);
   const T G_dom = G_d / denom;

@@ -221,11 +221,17 @@ pseudo_mode_openings<T> pseudo_modes(const pseudo_mode_constants<T>& c, const T&
   // between the smallest and the largest of the three stiffnesses; a pure
   // mechanism (w_s or f_sb exactly 0 or 1) gives its stiffness exactly.
   const T w = shear_force + bending_force;
-  const T w_s = w > T(0) ? T(shear_force / w) : T(0.5);
+  // Written as selects between computed values (safe denominators), so that
+  // a loop over beams vectorises (beam_arrays.hpp).
+  const bool forces = w > T(0), opened = o.opening_II > T(0);
+  const T ratio_s = shear_force / (forces ? w : T(1));
+  const T w_s = forces ? ratio_s : T(0.5);
   const T k_sb = w_s * c.K_shear + (T(1) - w_s) * c.K_bending;
-  const T f_sb = o.opening_II > T(0) ? T(o.delta_sb / o.opening_II) : T(1);
+  const T ratio_sb = o.delta_sb / (opened ? o.opening_II : T(1));
+  const T f_sb = opened ? ratio_sb : T(1);
+  const T K_weighted = f_sb * k_sb + (T(1) - f_sb) * c.K_torsion;
   // b = 0 (no mode II* at all) takes K_bending (DESIGN 5).
-  o.K_II = o.opening_II > T(0) ? T(f_sb * k_sb + (T(1) - f_sb) * c.K_torsion) : c.K_bending;
+  o.K_II = opened ? K_weighted : c.K_bending;
   return o;
 }
 

@@ -21,6 +21,7 @@
 // Units: any consistent system; velocities per time unit of that system.
 #pragma once
 
+#include <dbm/beam_arrays.hpp>
 #include <dbm/beam_update.hpp>
 #include <dbm/error.hpp>
 
@@ -154,7 +155,9 @@ public:
       ends_[fill[beams_[b].bond.i]++] = 2 * b;
       ends_[fill[beams_[b].bond.j]++] = 2 * b + 1;
     }
-    loads_.resize(beams_.size());
+    arrays_.reserve(beams_.size());
+    for (const auto& b : beams_) arrays_.push_back(b);
+    out_.resize(beams_.size());
     dt_crit_ = critical_time_step(m);
     dt_ = T(dt_ratio) * dt_crit_;
     compute_forces();
@@ -221,13 +224,7 @@ public:
     evaluate_group_velocities(t_mid);
     kick(h);
     impose();
-    const int n = element_count();
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold_)
-    for (int i = 0; i < n; ++i) {
-      position_[i] += dt_ * velocity_[i];
-      orientation_[i] = rotation_increment(omega_[i]) * orientation_[i];
-      orientation_[i].normalize();
-    }
+    drift();
     for (auto& gr : groups_)
       for (int d = 0; d < 6; ++d)
         if (gr.velocity[d]) gr.displacement[d] += double(dt_) * gr.current[d];
@@ -254,6 +251,7 @@ public:
   /// same integrator and calling load_checkpoint; a fingerprint of the lattice
   /// and dt refuses a checkpoint of another one.  A 64-bit checksum covers it all.
   void save_checkpoint(const std::string& path) const {
+    sync_beams();
     // magic | version | payload size | payload | checksum of all before it
     std::string payload;
     put_value(payload, std::uint32_t(sizeof(T)));
@@ -335,11 +333,14 @@ public:
     for (double* v : {&time_, &external_work_, &damping_work_, &initial_energy_}) *v = get_value<double>(buf, at);
     for (auto* a : {&position_, &velocity_, &omega_, &force_, &torque_}) get_array(buf, at, *a);
     for (auto& q : orientation_) get(buf, at, q.coeffs().data(), 4 * sizeof(T));
-    for (auto& b : beams_) {
+    sync_beams();
+    for (std::size_t k = 0; k < beams_.size(); ++k) {
+      auto& b = beams_[k];
       b.damage.one_minus_D = get_value<T>(buf, at);
       b.damage.broken = get_value<std::uint8_t>(buf, at) != 0;
       b.dissipated_I = get_value<T>(buf, at);
       b.dissipated_II = get_value<T>(buf, at);
+      arrays_.set_state(k, b);
     }
     for (auto& g : groups_) {
       get(buf, at, g.current.data(), sizeof g.current);
@@ -386,6 +387,7 @@ public:
     energies e;
     const int n = element_count(), nb = beam_count();
     double kin = 0, el = 0, dis = 0;
+    sync_beams();
     for (int i = 0; i < n; ++i)
       kin += 0.5 * (double(mass_[i]) * velocity_[i].template cast<double>().squaredNorm() +
                     double(inertia_[i]) * omega_[i].template cast<double>().squaredNorm());
@@ -412,15 +414,34 @@ public:
   long steps() const { return steps_; }
   T dt() const { return dt_; }
   T dt_crit() const { return dt_crit_; }
+  /// Memory of the per-beam data, bytes per beam: the arrays the step works on
+  /// (beam_arrays, beam_load_arrays), the set-up copy (damaging_beam) and the two
+  /// gather entries.
+  static constexpr std::size_t bytes_per_beam() {
+    return beam_arrays<T>::bytes_per_beam() + beam_load_arrays<T>::bytes_per_beam() +
+           sizeof(damaging_beam<T>) + 2 * sizeof(int);
+  }
+  /// Memory of the per-element data, bytes per element: position, velocity,
+  /// angular velocity, force, torque, orientation, mass, inertia and their
+  /// inverses, the support mask and the gather offset.
+  static constexpr std::size_t bytes_per_element() {
+    return 5 * sizeof(vec3<T>) + sizeof(Eigen::Quaternion<T>) + 4 * sizeof(T) + 1 + sizeof(int);
+  }
+
   /// Beams whose fracture energy was raised by snap_back_policy::raise_energy.
   int raised_beams() const { return raised_beams_; }
   int broken_count() const {
     int k = 0;
-    for (const auto& b : beams_) k += b.damage.broken;
+    for (T b : arrays_.broken) k += b != T(0);
     return k;
   }
 
-  const std::vector<damaging_beam<T>>& beams() const { return beams_; }
+  /// The beams with their current damage state (copied from the arrays the
+  /// step works on when they changed since the last call).
+  const std::vector<damaging_beam<T>>& beams() const {
+    sync_beams();
+    return beams_;
+  }
   const std::vector<vec3<T>>& positions() const { return position_; }
   const std::vector<vec3<T>>& velocities() const { return velocity_; }
   const std::vector<Eigen::Quaternion<T>>& orientations() const { return orientation_; }
@@ -547,29 +568,93 @@ private:
                                          omega_[i].template cast<double>().squaredNorm()));
   }
 
-  void compute_forces() {
-    const int nb = beam_count(), n = element_count();
+public:
+  // ---- the phases of a step, public for benchmarks (bench/bench_lattice.cpp) --
+  // step() is: kick, impose, drift, beam_phase, gather_phase, kick, impose.
+  // Called on their own they do not advance the state consistently.
+
+  /// The beam loop: every beam's loads and damage from the element states.
+  void beam_phase() {
+    const int nb = beam_count();
+    // update_beams() over blocks, vectorised within a block.
+    const T* X = position_.front().data();
+    const T* Q = orientation_.front().coeffs().data();
+    constexpr int block = 512;
+    const int blocks = (nb + block - 1) / block;
 #pragma omp parallel for schedule(static) if (nb >= parallel_threshold_)
-    for (int b = 0; b < nb; ++b) {
-      auto& beam = beams_[b];
-      loads_[b] = update_beam<Model>(beam, state(beam.bond.i), state(beam.bond.j)).loads;
-    }
+    for (int k = 0; k < blocks; ++k)
+      update_beams<Model>(arrays_, std::size_t(k) * block, std::min<std::size_t>(nb, std::size_t(k + 1) * block),
+                          X, Q, out_);
+    if constexpr (Model::damage) beams_stale_ = true;
+  }
+
+  /// The gather: each element sums its beam ends in a fixed order; a
+  /// non-finite sum stops the run (numerical_error).
+  void gather_phase() {
+    const int n = element_count();
+    const T* __restrict fx = out_.fx.data();
+    const T* __restrict fy = out_.fy.data();
+    const T* __restrict fz = out_.fz.data();
+    const T* __restrict m1x = out_.m1x.data();
+    const T* __restrict m1y = out_.m1y.data();
+    const T* __restrict m1z = out_.m1z.data();
+    const T* __restrict m2x = out_.m2x.data();
+    const T* __restrict m2y = out_.m2y.data();
+    const T* __restrict m2z = out_.m2z.data();
     bool finite = true;
 #pragma omp parallel for schedule(static) reduction(&& : finite) if (n >= parallel_threshold_)
     for (int i = 0; i < n; ++i) {
-      vec3<T> F = vec3<T>::Zero(), M = vec3<T>::Zero();
+      T F[3] = {0, 0, 0}, M[3] = {0, 0, 0};
       for (int k = end_offset_[i]; k < end_offset_[i + 1]; ++k) {
         const int b = ends_[k] >> 1;
-        if (ends_[k] & 1) F += loads_[b].force_2, M += loads_[b].moment_2;
-        else F += loads_[b].force_1, M += loads_[b].moment_1;
+        const bool second = (ends_[k] & 1) != 0;
+        const T s = second ? T(-1) : T(1);  // the force on element 2 is minus that on 1
+        F[0] += s * fx[b], F[1] += s * fy[b], F[2] += s * fz[b];
+        M[0] += second ? m2x[b] : m1x[b];
+        M[1] += second ? m2y[b] : m1y[b];
+        M[2] += second ? m2z[b] : m1z[b];
       }
-      force_[i] = F;
-      torque_[i] = M;
+      force_[i] = vec3<T>(F[0], F[1], F[2]);
+      torque_[i] = vec3<T>(M[0], M[1], M[2]);
       // A NaN anywhere upstream (positions, orientations, a beam) reaches the
       // element sums: one check per element and step, no branch in the beam loop.
-      finite = finite && F.allFinite() && M.allFinite();
+      finite = finite && force_[i].allFinite() && torque_[i].allFinite();
     }
     if (!finite) report_non_finite();
+  }
+
+  /// The element update of a step without the forces: both half kicks, the
+  /// imposed velocities and the drift.
+  void element_phase() {
+    const T h = T(0.5) * dt_;
+    kick(h);
+    impose();
+    drift();
+    kick(h);
+    impose();
+  }
+
+private:
+  void compute_forces() {
+    beam_phase();
+    gather_phase();
+  }
+
+  void drift() {
+    const int n = element_count();
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold_)
+    for (int i = 0; i < n; ++i) {
+      position_[i] += dt_ * velocity_[i];
+      orientation_[i] = rotation_increment(omega_[i]) * orientation_[i];
+      orientation_[i].normalize();
+    }
+  }
+
+  /// Copies the damage state of the arrays into beams_ if it changed.
+  void sync_beams() const {
+    if (!beams_stale_) return;
+    for (std::size_t k = 0; k < beams_.size(); ++k) arrays_.get_state(k, beams_[k]);
+    beams_stale_ = false;
   }
 
   /// Finds where the first non-finite value is and throws numerical_error.
@@ -578,10 +663,10 @@ private:
     while (e < element_count() && force_[e].allFinite() && torque_[e].allFinite()) ++e;
     int beam = -1;
     for (int k = end_offset_[e]; k < end_offset_[e + 1] && beam < 0; ++k) {
-      const auto& l = loads_[ends_[k] >> 1];
-      if (!(l.force_1.allFinite() && l.moment_1.allFinite() && l.force_2.allFinite() &&
-            l.moment_2.allFinite()))
-        beam = ends_[k] >> 1;
+      const int b = ends_[k] >> 1;
+      const vec3<T> f(out_.fx[b], out_.fy[b], out_.fz[b]), m1(out_.m1x[b], out_.m1y[b], out_.m1z[b]),
+          m2(out_.m2x[b], out_.m2y[b], out_.m2z[b]);
+      if (!(f.allFinite() && m1.allFinite() && m2.allFinite())) beam = b;
     }
     std::ostringstream os;
     os.precision(17);
@@ -589,7 +674,7 @@ private:
        << " (position " << position_[e].transpose() << ", velocity " << velocity_[e].transpose() << ")";
     if (beam >= 0)
       os << ", beam " << beam << " (elements " << beams_[beam].bond.i << "-" << beams_[beam].bond.j
-         << ", 1 - D = " << beams_[beam].damage.one_minus_D << ")";
+         << ", 1 - D = " << arrays_.one_minus_D[beam] << ")";
     if (checkpoint_every_ > 0 && checkpoint_step_ >= 0)
       os << "; last finite state: checkpoint '" << checkpoint_path_ << "' at step " << checkpoint_step_;
     else
@@ -686,8 +771,12 @@ private:
   std::vector<vec3<T>> position_, velocity_, omega_, force_, torque_;
   std::vector<Eigen::Quaternion<T>> orientation_;
   std::vector<T> mass_, inertia_, inv_mass_, inv_inertia_;
-  std::vector<damaging_beam<T>> beams_;
-  std::vector<beam_end_loads<T>> loads_;
+  // Set-up data of every beam (rest geometry, constants) and, synchronised on
+  // demand (sync_beams), its damage state; the step works on arrays_.
+  mutable std::vector<damaging_beam<T>> beams_;
+  beam_arrays<T> arrays_;
+  mutable bool beams_stale_ = false;
+  beam_load_arrays<T> out_;
   std::vector<int> end_offset_, ends_;
   std::vector<group> groups_;
   std::vector<prescribed_dof> prescribed_;
