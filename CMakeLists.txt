@@ -84,6 +84,25 @@ if(DBM_TOP_LEVEL)
     $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
 endif()
 
+if(DBM_TOP_LEVEL)
+  # The project's examples and benchmarks are compiled so that the batched beam
+  # loop (include/dbm/beam_arrays.hpp) vectorises: sqrt without errno, and no
+  # floating-point trap semantics (GCC will not if-convert the loop's selects
+  # otherwise), plus the build machine's instruction set.  A host code that
+  # includes dbm decides its own flags (docs/performance.md).
+  option(DBM_VECTORIZE "Examples and benchmarks with -fno-math-errno -fno-trapping-math" ON)
+  option(DBM_NATIVE "Examples and benchmarks with -march=native" ON)
+  add_library(dbm_fast INTERFACE)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    if(DBM_VECTORIZE)
+      target_compile_options(dbm_fast INTERFACE -fno-math-errno -fno-trapping-math)
+    endif()
+    if(DBM_NATIVE)
+      target_compile_options(dbm_fast INTERFACE -march=native)
+    endif()
+  endif()
+endif()
+
 if(DBM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -8,11 +8,20 @@ foreach(src IN LISTS DBM_BENCH_SOURCES)
     target_link_libraries(${name} PRIVATE OpenMP::OpenMP_CXX)
   endif()
   target_link_libraries(${name} PRIVATE dbm::dbm benchmark::benchmark dbm_warnings)
+  target_link_libraries(${name} PRIVATE dbm_fast)  # DBM_VECTORIZE, DBM_NATIVE
   if(TARGET dbm::gsl)
     target_link_libraries(${name} PRIVATE dbm::gsl)
     target_compile_definitions(${name} PRIVATE DBM_BENCH_HAVE_GSL=1)
   endif()
 endforeach()
+if(TARGET bench_lattice)
+  if(TARGET dbm::specimen)
+    target_link_libraries(bench_lattice PRIVATE dbm::specimen)
+  else()
+    set_target_properties(bench_lattice PROPERTIES EXCLUDE_FROM_ALL ON)
+    message(STATUS "dbm: bench_lattice needs voro++ (dbm::specimen); not built")
+  endif()
+endif()
 
 # Accuracy half of the curvilinear accuracy-cost table (docs/accuracy-cost.md):
 # a plain program, not a Google Benchmark.
