@@ -48,7 +48,15 @@ if(DBM_BUILD_TESTS)
   add_test(NAME lammps_tension_np2
            COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
                    $<TARGET_FILE:lammps_tension> ${case} --out ${dir}/np2)
-  set_tests_properties(lammps_tension_np1 lammps_tension_np2 PROPERTIES ENVIRONMENT "${mpi_env}")
+  # Ghosts shorter than the beams: the run must stop and say why, not go on
+  # without the beams whose partner is missing.
+  add_test(NAME lammps_tension_short_ghosts
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
+                   $<TARGET_FILE:lammps_tension> ${case} --cutoff 0.3 --out ${dir}/short_ghosts)
+  set_tests_properties(lammps_tension_short_ghosts PROPERTIES PROCESSORS 2
+                       PASS_REGULAR_EXPRESSION "is neither local nor a ghost here; comm_modify cutoff")
+  set_tests_properties(lammps_tension_np1 lammps_tension_np2 lammps_tension_short_ghosts
+                       PROPERTIES ENVIRONMENT "${mpi_env}")
   set_tests_properties(lammps_tension_np2 PROPERTIES PROCESSORS 2)
   set_tests_properties(lammps_tension_reference PROPERTIES FIXTURES_SETUP lammps_ref)
   set_tests_properties(lammps_tension_np1 PROPERTIES FIXTURES_SETUP lammps_np1)

@@ -456,6 +456,10 @@ private:
         const int partner_tag = l[0];
         if (partner_tag == 0) continue;
         const int p = index_[partner_tag];
+        // A broken beam acts only through closure, i.e. when its atoms are
+        // closer than L0 (< the ghost cutoff): a partner beyond the ghosts is a
+        // fragment that flew away, with no load (its slot keeps zeros).
+        if (p < 0 && slot[a][beam_slot_width * s + 23] != 0.0) continue;
         if (p < 0) {
           std::ostringstream os;
           os << "step " << step << ": beam " << l[2] << " (tags " << tag[a] << "-" << partner_tag

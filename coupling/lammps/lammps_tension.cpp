@@ -3,7 +3,7 @@
 // reference integrator, with the same specimen, loading, sampling and output.
 //
 //   mpirun -np N lammps_tension [--elements N] [--seed S] [--speed V] [--samples K]
-//                               [--skin M] [--drift W] [--out DIR] [--reference]
+//                               [--skin M] [--cutoff R] [--drift W] [--out DIR] [--reference]
 //
 // The elements within one minimum distance of the end faces move axially at
 // +-V/2 (LAMMPS: `velocity set` and `fix setforce NULL NULL 0.0`, lateral motion
@@ -45,6 +45,7 @@ struct settings {
   double dt_ratio = 0.1, max_strain = 2e-3;
   int samples = 400;         // points of the curve
   double skin_ratio = 1e-3;  // neighbour skin / minimum distance: re-neighbours often
+  double cutoff_ratio = 1.5; // ghost cutoff / longest rest length (plus the skin)
   double drift = 0;          // m/s: rigid velocity along z superposed, so that atoms migrate
   std::string out = "results/lammps_tension";
   bool reference = false;
@@ -242,8 +243,9 @@ int run_lammps(const settings& st, int rank, int ranks) {
   coupling.create_elements(p.s.position, p.s.mass, p.s.inertia, type);
   coupling.assign_beams(setup.beams());
   const double skin = st.skin_ratio * p.s.min_distance;
-  // A beam stretched 10% is long broken; ghosts out to 1.5 L0_max + skin.
-  cmd("comm_modify mode single cutoff " + num(1.5 * coupling.max_beam_length() + skin) + " vel yes");
+  // An intact beam breaks at a few 1e-4 of strain: ghosts out to 1.5 L0_max + skin.
+  cmd("comm_modify mode single cutoff " + num(st.cutoff_ratio * coupling.max_beam_length() + skin) +
+      " vel yes");
   cmd("neighbor " + num(skin) + " bin");
   cmd("neigh_modify every 1 delay 0 check yes");
   cmd("timestep " + num(dt));
@@ -362,6 +364,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--skin", st.skin_ratio, "neighbour skin / minimum distance")->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--cutoff", st.cutoff_ratio, "ghost cutoff / longest rest length (plus the skin)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--drift", st.drift, "rigid velocity along z superposed on the specimen, m/s (atoms "
                  "then cross the ranks' sub-domains)")->capture_default_str();
   app.add_option("--out", st.out, "output directory")->capture_default_str();
