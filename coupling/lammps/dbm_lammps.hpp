@@ -443,7 +443,9 @@ private:
     for (int a = 0; a < nall; ++a)
       if (index_[tag[a]] < 0) index_[tag[a]] = a;
 
-    loads_.assign(std::size_t(nlocal) * slots_ * 6, 0.0);
+    // Every used slot is written below (empty ones are skipped in the sums):
+    // no clearing pass over the buffer.
+    if (loads_.size() < std::size_t(nlocal) * slots_ * 6) loads_.resize(std::size_t(nlocal) * slots_ * 6);
     // Atoms that left this rank must not leave their old values behind.
     std::fill(tracked_local_.begin(), tracked_local_.end(), 0.0);
     auto state = [&](int a) {
@@ -459,7 +461,10 @@ private:
         // A broken beam acts only through closure, i.e. when its atoms are
         // closer than L0 (< the ghost cutoff): a partner beyond the ghosts is a
         // fragment that flew away, with no load (its slot keeps zeros).
-        if (p < 0 && slot[a][beam_slot_width * s + 23] != 0.0) continue;
+        if (p < 0 && slot[a][beam_slot_width * s + 23] != 0.0) {
+          std::fill_n(&loads_[(std::size_t(a) * slots_ + s) * 6], 6, 0.0);
+          continue;
+        }
         if (p < 0) {
           std::ostringstream os;
           os << "step " << step << ": beam " << l[2] << " (tags " << tag[a] << "-" << partner_tag
@@ -495,6 +500,7 @@ private:
     for (int a = 0; a < nlocal; ++a) {
       Eigen::Vector3d F = Eigen::Vector3d::Zero(), M = Eigen::Vector3d::Zero();
       for (int s = 0; s < slots_; ++s) {
+        if (link[a][link_width * s] == 0) continue;
         const double* la = &loads_[(std::size_t(a) * slots_ + s) * 6];
         F += Eigen::Vector3d(la[0], la[1], la[2]);
         M += Eigen::Vector3d(la[3], la[4], la[5]);
