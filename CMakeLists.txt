@@ -99,6 +99,8 @@ if(DBM_TOP_LEVEL)
     endif()
     if(DBM_NATIVE)
       target_compile_options(dbm_fast INTERFACE -march=native)
+      # GCC 12 reports false "may be used uninitialized" inside Eigen's AVX-512 paths.
+      target_compile_options(dbm_fast INTERFACE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
     endif()
   endif()
 endif()

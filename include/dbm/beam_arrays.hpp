@@ -127,12 +127,13 @@ inline void tilt_select(T ax, T ay, T az, const T* ex, const T* ey, const T* ez,
   const bool small = (c > T(0)) & (s2 < T(1e-8));
   const bool reversed = !(s2 > T(0)) & !small;
   const T k_series = T(1) + s2 * (T(1) / T(6) + s2 * (T(3) / T(40)));
-  const T k_general = branch_free_atan2(s, c) / (s > T(0) ? s : T(1));
+  const T inv_s = T(1) / (s > T(0) ? s : T(1));  // one division for k and the cap
+  const T k_general = branch_free_atan2(s, c) * inv_s;
   const T k = small ? k_series : k_general;
   const T cap = T(max_end_slope);
   const bool within = small | (s < cap * c);
   const T inv_c = T(1) / (c != T(0) ? c : T(1));
-  const T sat = cap / (s > T(0) ? s : T(1));
+  const T sat = cap * inv_s;
   // Every candidate computed, then selected: a select between two computed
   // values needs no -fno-trapping-math to be vectorised (arithmetic inside a
   // ?: arm would, as it may only run conditionally).
