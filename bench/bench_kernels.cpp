@@ -6,6 +6,7 @@
 // (random mixities, openings from zero to past the cut-off) so that neither
 // constant folding nor a single well-predicted branch can flatter it.  The
 // counter ns_per_eval is CPU time per kernel evaluation.
+#include <dbm/beam_arrays.hpp>
 #include <dbm/dbm.hpp>
 
 #include <benchmark/benchmark.h>
@@ -186,6 +187,38 @@ void BM_update_beam(benchmark::State& state) {
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// The same batch through update_beams (beam_arrays.hpp): one call over the
+// whole batch, element states as flat arrays (element 2k and 2k+1 per beam).
+template <class T, class Model>
+void BM_update_beams(benchmark::State& state) {
+  auto& d = beam_data<T>();
+  dbm::beam_arrays<T> arrays;
+  std::vector<T> X(6 * batch), Q(8 * batch);
+  for (int i = 0; i < batch; ++i) {
+    auto b = d.beams[i];
+    b.bond.i = 2 * i, b.bond.j = 2 * i + 1;
+    arrays.push_back(b);
+    for (int c = 0; c < 3; ++c) X[6 * i + c] = d.e1[i].position[c], X[6 * i + 3 + c] = d.e2[i].position[c];
+    for (int c = 0; c < 4; ++c)
+      Q[8 * i + c] = d.e1[i].orientation.coeffs()[c], Q[8 * i + 4 + c] = d.e2[i].orientation.coeffs()[c];
+  }
+  dbm::beam_load_arrays<T> out;
+  out.resize(batch);
+  dbm::update_beams<Model>(arrays, 0, batch, X.data(), Q.data(), out);  // first pass
+  for (auto _ : state) {
+    dbm::update_beams<Model>(arrays, 0, batch, X.data(), Q.data(), out);
+    benchmark::DoNotOptimize(out.fx.data());
+    benchmark::ClobberMemory();
+  }
+  int broken = 0, softening = 0;
+  for (int i = 0; i < batch; ++i) broken += arrays.broken[i] != T(0), softening += arrays.one_minus_D[i] < T(1);
+  state.counters["softening_share"] = double(softening) / batch;
+  state.counters["broken_share"] = double(broken) / batch;
+  state.counters["ns_per_beam"] = benchmark::Counter(
+      double(batch) * double(state.iterations()) * 1e-9,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 namespace fx = dbm::effect;
 template <unsigned E, class R = dbm::curvilinear::default_rule>
 using M = dbm::model<E, R>;
@@ -193,8 +226,9 @@ using M = dbm::model<E, R>;
 }  // namespace
 
 // Every effect combination (default curvilinear rule), float and double.
-#define DBM_BENCH_MODEL(T, E)                                      \
-  BENCHMARK_TEMPLATE(BM_update_beam, T, M<E>)->Name("BM_update_beam<" #T ", " #E ">");
+#define DBM_BENCH_MODEL(T, E)                                                        \
+  BENCHMARK_TEMPLATE(BM_update_beam, T, M<E>)->Name("BM_update_beam<" #T ", " #E ">"); \
+  BENCHMARK_TEMPLATE(BM_update_beams, T, M<E>)->Name("BM_update_beams<" #T ", " #E ">");
 #define DBM_BENCH_ALL_EFFECTS(T)                                                        \
   DBM_BENCH_MODEL(T, fx::none)                                                          \
   DBM_BENCH_MODEL(T, fx::damage)                                                        \

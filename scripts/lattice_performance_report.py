@@ -60,13 +60,13 @@ def peak_rss(build):
             f" ({steps.group(1)} steps)" if steps else "")
 
 
-def main():
+def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("build", nargs="?", default="build")
     ap.add_argument("--repetitions", type=int, default=5)
     ap.add_argument("--min-time", default="0.5")
     ap.add_argument("--doc", default=str(REPO / "docs" / "performance.md"))
-    args = ap.parse_args()
+    args = ap.parse_args(argv)
     build = Path(args.build)
     exe = build / "bench" / "bench_lattice"
     if not exe.exists():

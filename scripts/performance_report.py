@@ -1,11 +1,13 @@
 #!/usr/bin/python3
 """Cost of the per-beam kernels and of the per-beam update (docs/performance.md).
 
-Runs one program of an existing build (it builds nothing):
+Runs programs of an existing build (it builds nothing):
   <build>/bench/bench_kernels    Google Benchmark: ns per kernel evaluation and
                                  ns per beam of update_beam for every effect
                                  combination and curvilinear rule
-and writes the section "Per-beam kernels" of docs/performance.md (only the part
+then scripts/lattice_performance_report.py (bench_lattice: the lattice step, its
+phases, threads, memory) unless --kernels-only, and writes the section
+"Per-beam kernels" of docs/performance.md (only the part
 between its markers: other scripts own the other sections of that file).  The
 cost of each effect (the difference to the combination without it) is also
 printed.
@@ -71,7 +73,12 @@ def classify(res):
     """Sort the benchmarks into kernels[(kernel, scalar)], effects[(set, scalar)],
     rules[(rule, scalar)] (name of each), and the names it does not know."""
     kernels, effects, rules, other = {}, {}, {}, []
+    batched = {}
     for name in res.names:
+        m = re.fullmatch(r"BM_update_beams<(float|double), (fx::[^,]+)>", name)
+        if m and parse_effects(m.group(2)) is not None:
+            batched[(parse_effects(m.group(2)), m.group(1))] = name
+            continue
         m = re.fullmatch(r"BM_update_beam<(float|double), all, (.+)>", name)
         if m:
             rules[(m.group(2), m.group(1))] = name
@@ -85,6 +92,7 @@ def classify(res):
             kernels[(m.group(1), m.group(2))] = name
             continue
         other.append(name)
+    classify.batched = batched
     return kernels, effects, rules, other
 
 
@@ -334,6 +342,23 @@ def build_section(args, build, res, started, load_at_start):
                   f"{cells[1]} | {st} |")
         w("")
 
+    # the batched kernel
+    A = Table(res, getattr(classify, "batched", {}), "ns_per_beam")
+    if A.names:
+        w("### Batched update over arrays, each effect combination\n")
+        w("ns per beam of `dbm::update_beams<dbm::model<Effects>>` (`beam_arrays.hpp`, "
+          "vectorised by the compiler) over the same 4096 beams in one call, beside "
+          "`update_beam` one beam at a time from the table above.\n")
+        w("| effects | batched float | batched double | one at a time double | speed-up double "
+          "| spread float / double |")
+        w("|---|---|---|---|---|---|")
+        for s in A.keys(effect_order):
+            tf, td, one = A.t(s, "float"), A.t(s, "double"), B.t(s, "double")
+            r = ratio(one, td)
+            w(f"| {effect_label(s)} | {ns(tf)} | {ns(td)} | {ns(one)} | "
+              f"{f'{r:.1f}x' if r else '-'} | {pct(A.spread(s, 'float'))} / {pct(A.spread(s, 'double'))} |")
+        w("")
+
     # rules
     if R.names:
         w("### Per-beam update, full model, each curvilinear rule\n")
@@ -516,6 +541,8 @@ def main():
     ap.add_argument("--min-time", default=None,
                     help="passed as --benchmark_min_time (default: Google Benchmark's)")
     ap.add_argument("--doc", default=str(REPO / "docs" / "performance.md"))
+    ap.add_argument("--kernels-only", action="store_true",
+                    help="skip the lattice step section (scripts/lattice_performance_report.py)")
     args = ap.parse_args()
 
     build = Path(args.build_dir).resolve()
@@ -533,6 +560,11 @@ def main():
     benchlib.write_section(args.doc, BEGIN, END, section, DOC_INTRO)
     print(f"wrote {args.doc}")
     print_costs(costs)
+    if not args.kernels_only:
+        # The other section of the same document, from the same build.
+        import lattice_performance_report
+        lattice_performance_report.main([str(build), "--repetitions", str(args.repetitions),
+                                         "--doc", args.doc])
     return 0
 
 

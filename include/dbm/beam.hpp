@@ -48,7 +48,7 @@ template <class T>
 using type_identity_t = typename type_identity<T>::type;
 
 template <class T>
-T pi() {
+DBM_INLINE T pi() {
   return T(3.14159265358979323846);
 }
 

@@ -116,7 +116,7 @@ namespace detail {
 /// Tilt of the unit end axis (ax, ay, az) from e_x in the frame (ex, ey, ez):
 /// detail::tilt() with its three cases as selects.
 template <class T>
-inline void tilt_select(T ax, T ay, T az, const T* ex, const T* ey, const T* ez, T& theta_y,
+DBM_INLINE void tilt_select(T ax, T ay, T az, const T* ex, const T* ey, const T* ez, T& theta_y,
                         T& theta_z, T& slope_y, T& slope_z) {
   const T c = ax * ex[0] + ay * ex[1] + az * ex[2];
   const T y = ax * ey[0] + ay * ey[1] + az * ey[2];
@@ -147,7 +147,7 @@ inline void tilt_select(T ax, T ay, T az, const T* ex, const T* ey, const T* ez,
 
 /// Columns 0 and 1 of the rotation matrix of the unit quaternion q1 * q2.
 template <class T>
-inline void frame_axes(T w1, T x1, T y1, T z1, T w2, T x2, T y2, T z2, T* a, T* u) {
+DBM_INLINE void frame_axes(T w1, T x1, T y1, T z1, T w2, T x2, T y2, T z2, T* a, T* u) {
   const T w = w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2;
   const T x = w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2;
   const T y = w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2;
@@ -163,7 +163,7 @@ inline void frame_axes(T w1, T x1, T y1, T z1, T w2, T x2, T y2, T z2, T* a, T* 
 /// detail::transport() with its switch as a select: u carried onto the plane
 /// normal to e by the minimal rotation a -> e, normalised.
 template <class T>
-inline void transport_select(const T* a, const T* u, const T* e, T* v) {
+DBM_INLINE void transport_select(const T* a, const T* u, const T* e, T* v) {
   const T one_plus_c = T(1) + a[0] * e[0] + a[1] * e[1] + a[2] * e[2];
   const bool regular = one_plus_c > T(1e-6);
   const T coef = (e[0] * u[0] + e[1] * u[1] + e[2] * u[2]) / (regular ? one_plus_c : T(1));

@@ -18,6 +18,8 @@
 // docs/accuracy-cost.md tabulates their error and cost; default_rule is chosen there.
 #pragma once
 
+#include <dbm/error.hpp>
+
 #include <cmath>
 
 namespace dbm {
@@ -63,7 +65,7 @@ namespace detail {
 
 /// sqrt(1 + s2) - 1 without cancellation.
 template <class T>
-T curvilinear_integrand(const T& s2) {
+DBM_INLINE T curvilinear_integrand(const T& s2) {
   using std::sqrt;
   return s2 / (T(1) + sqrt(T(1) + s2));
 }
@@ -139,7 +141,7 @@ template <>
 struct rule_traits<second_order> {
   static constexpr const char* name = "second_order";
   template <class T>
-  static T excess(const T& L, const end_slopes<T>& s) {
+  DBM_INLINE static T excess(const T& L, const end_slopes<T>& s) {
     // int_0^1 y'^2 dt = (2a^2 - ab + 2b^2) / 15 for the cubic Hermite shape.
     const T qy = T(2) * s.a_y * s.a_y - s.a_y * s.b_y + T(2) * s.b_y * s.b_y;
     const T qz = T(2) * s.a_z * s.a_z - s.a_z * s.b_z + T(2) * s.b_z * s.b_z;
@@ -152,7 +154,7 @@ struct rule_traits<gauss_legendre<N>> {
   static constexpr const char* name = "gauss_legendre";  // with points = N
   static constexpr int points = N;
   template <class T>
-  static T excess(const T& L, const end_slopes<T>& s) {
+  DBM_INLINE static T excess(const T& L, const end_slopes<T>& s) {
     using table = detail::gauss_legendre_table<N>;
     T sum(0);
     for (int k = 0; k < N; ++k) {
@@ -171,7 +173,7 @@ struct rule_traits<gauss_legendre<N>> {
 /// delta_sb = L_curve - L >= 0 of a beam of current chord length L (> 0) with
 /// end slopes s, by the compile-time rule Rule (eq 6, 15-16).  Same unit as L.
 template <class Rule = curvilinear::default_rule, class T>
-T curvilinear_excess(const T& L, const end_slopes<T>& s) {
+DBM_INLINE T curvilinear_excess(const T& L, const end_slopes<T>& s) {
   return curvilinear::rule_traits<Rule>::template excess<T>(L, s);
 }
 

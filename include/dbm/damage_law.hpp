@@ -32,7 +32,7 @@ struct damage_state {
 namespace detail {
 /// ln(100): the cut-off leaves 1% of the peak stress (eq 4).
 template <class T>
-T ln_100() {
+DBM_INLINE T ln_100() {
   return T(4.60517018598809136804);
 }
 /// (delta~_e / max(delta~, delta~_e)) exp(-excess / lambda): 1 below the limit,
@@ -48,7 +48,7 @@ T exponential_fraction(const mixed_mode_state<T>& m, const T& lambda, const T& e
 /// lambda of eq 3: the softening length of the exponential law (opening unit).
 /// Positive for beams accepted by make_pseudo_mode_constants().
 template <class T>
-T softening_length(const mixed_mode_state<T>& m) {
+DBM_INLINE T softening_length(const mixed_mode_state<T>& m) {
   return m.fracture_energy / (m.stiffness * m.elastic_limit) - T(0.5) * m.elastic_limit;
 }
 

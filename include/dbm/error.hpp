@@ -22,6 +22,15 @@
 #define DBM_ASSERT(cond) assert(cond)
 #endif
 
+/// The small kernels a beam loop calls: always inlined (GCC, Clang), so that
+/// the loop stays one vectorisable body (beam_arrays.hpp) even in translation
+/// units with many instantiations, where the compiler's inlining budget runs out.
+#if defined(__GNUC__)
+#define DBM_INLINE inline __attribute__((always_inline))
+#else
+#define DBM_INLINE inline
+#endif
+
 namespace dbm {
 
 /// Thrown for a parameter outside its admissible range (NaN included).

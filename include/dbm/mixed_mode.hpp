@@ -37,7 +37,7 @@ struct mixed_mode_state {
 /// b = delta_II* >= 0, pure-mode stiffnesses K_I, K_II > 0, limits and energies
 /// from the beam's pseudo_mode_constants.
 template <class T>
-mixed_mode_state<T> mixed_mode(const T& a, const T& b, const T& K_I, const T& K_II,
+DBM_INLINE mixed_mode_state<T> mixed_mode(const T& a, const T& b, const T& K_I, const T& K_II,
                                const T& delta_e_I, const T& delta_e_II, const T& G_f_I,
                                const T& G_f_II) {
   using std::sqrt;
@@ -86,7 +86,7 @@ mixed_mode_state<T> mixed_mode(const T& a, const T& b, const T& K_I, const T& K_
 
 /// Convenience overload on a beam's constants and pseudo-mode openings.
 template <class T>
-mixed_mode_state<T> mixed_mode(const pseudo_mode_constants<T>& c,
+DBM_INLINE mixed_mode_state<T> mixed_mode(const pseudo_mode_constants<T>& c,
                                const pseudo_mode_openings<T>& o) {
   return mixed_mode(o.opening_I, o.opening_II, c.K_I, o.K_II, c.delta_e_I, c.delta_e_II, c.G_f_I,
                     c.G_f_II);

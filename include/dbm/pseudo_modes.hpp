@@ -202,7 +202,7 @@ struct pseudo_mode_openings {
 /// Guards (DESIGN 5): shear_force + bending_force = 0 splits delta_sb's share
 /// evenly between K_shear and K_bending; opening_II = 0 gives K_II = K_bending.
 template <class T>
-pseudo_mode_openings<T> pseudo_modes(const pseudo_mode_constants<T>& c, const T& elongation,
+DBM_INLINE pseudo_mode_openings<T> pseudo_modes(const pseudo_mode_constants<T>& c, const T& elongation,
                                      const T& delta_sb, const T& theta_t, const T& shear_force,
                                      const T& bending_force) {
   using std::abs;

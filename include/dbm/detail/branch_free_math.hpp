@@ -15,6 +15,8 @@
 // 1e-9.
 #pragma once
 
+#include <dbm/error.hpp>
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -43,7 +45,7 @@ struct float_bits<float> {
 };
 
 template <class To, class From>
-inline To bit_cast_value(const From& f) {
+DBM_INLINE To bit_cast_value(const From& f) {
   static_assert(sizeof(To) == sizeof(From), "bit_cast_value: sizes differ");
   To t;
   std::memcpy(&t, &f, sizeof t);
@@ -51,7 +53,7 @@ inline To bit_cast_value(const From& f) {
 }
 
 /// P(z) of atan(u) = u + u^3 P(u^2), |u| <= tan(pi/8).
-inline double atan_polynomial(double z) {
+DBM_INLINE double atan_polynomial(double z) {
   return -0.3333333333333319 +
          z * (0.19999999999952703 +
               z * (-0.1428571428013081 +
@@ -64,7 +66,7 @@ inline double atan_polynomial(double z) {
                                                  z * (0.038062437388518604 +
                                                       z * -0.017905760331417685)))))))));
 }
-inline float atan_polynomial(float z) {
+DBM_INLINE float atan_polynomial(float z) {
   return -0.33333314917444684f +
          z * (0.19998461017880184f +
               z * (-0.14243395586777866f + z * (0.10593064672201477f + z * -0.060767712831448155f)));
@@ -75,7 +77,7 @@ inline float atan_polynomial(float z) {
 /// |u| <= tan(pi/8) (u = mn/mx, or (mn - mx)/(mn + mx) with pi/4 added).
 /// atan2(+-0, 0) = +-0, atan2(+-0, negative) = +-pi.
 template <class T>
-inline T branch_free_atan2(T y, T x) {
+DBM_INLINE T branch_free_atan2(T y, T x) {
   const T pi = T(3.14159265358979323846), half_pi = T(1.57079632679489661923),
           quarter_pi = T(0.785398163397448309616), tan_pi_8 = T(0.414213562373095048802);
   const T mx_ = -x, my_ = -y;
@@ -99,7 +101,7 @@ inline T branch_free_atan2(T y, T x) {
 }
 
 /// Taylor polynomial of exp(r), |r| <= ln(2)/2.
-inline double exp_polynomial(double r) {
+DBM_INLINE double exp_polynomial(double r) {
   double p = 1.0 / 6227020800.0;  // 1/13!
   p = p * r + 1.0 / 479001600.0;
   p = p * r + 1.0 / 39916800.0;
@@ -115,7 +117,7 @@ inline double exp_polynomial(double r) {
   p = p * r + 1.0;
   return p * r + 1.0;
 }
-inline float exp_polynomial(float r) {
+DBM_INLINE float exp_polynomial(float r) {
   float p = 1.0f / 5040.0f;
   p = p * r + 1.0f / 720.0f;
   p = p * r + 1.0f / 120.0f;
@@ -132,7 +134,7 @@ inline float exp_polynomial(float r) {
 /// damage fractions it serves are then 0 to any precision), above exp_max it
 /// is exp(exp_max).
 template <class T>
-inline T branch_free_exp(T x) {
+DBM_INLINE T branch_free_exp(T x) {
   using B = float_bits<T>;
   using I = typename B::integer;
   const T log2e = T(1.44269504088896340736);
