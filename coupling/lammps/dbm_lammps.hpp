@@ -179,26 +179,22 @@ public:
                      std::to_string(n) + " atoms (this rank: " + std::to_string(created) +
                      "): the box must contain every element");
     natoms_ = int(n);
-    first_rank_.assign(n, 0);
-    {
-      std::vector<int> mine(n, 0);
-      const int nl = lammps_extract_setting(lmp_, "nlocal");
-      const int* t = static_cast<int*>(lammps_extract_atom(lmp_, "id"));
-      for (int a = 0; a < nl; ++a) mine[t[a] - 1] = rank_;
-      MPI_Allreduce(mine.data(), first_rank_.data(), int(n), MPI_INT, MPI_SUM, comm_);
-    }
     const int nlocal = lammps_extract_setting(lmp_, "nlocal");
     const int* tag = static_cast<int*>(lammps_extract_atom(lmp_, "id"));
     double* rmass = static_cast<double*>(lammps_extract_atom(lmp_, "rmass"));
     double* radius = static_cast<double*>(lammps_extract_atom(lmp_, "radius"));
     double** q = static_cast<double**>(lammps_extract_atom(lmp_, "d2_dbm_q"));
     if (q == nullptr) throw io_error("d2_dbm_q not found: call define_storage() first");
+    std::vector<int> mine(n, 0);
     for (int a = 0; a < nlocal; ++a) {
       const int k = tag[a] - 1;
       rmass[a] = mass[k];
       radius[a] = std::sqrt(inertia[k] / (0.4 * mass[k]));
       q[a][0] = 1, q[a][1] = q[a][2] = q[a][3] = 0;
+      mine[k] = rank_;
     }
+    first_rank_.assign(n, 0);
+    MPI_Allreduce(mine.data(), first_rank_.data(), int(n), MPI_INT, MPI_SUM, comm_);
   }
 
   /// Puts every beam into the slots of its two atoms (the local ones).  Every
@@ -294,7 +290,8 @@ public:
   }
 
   /// Collective.  Per beam (global id): 1 - D, broken, dissipated I*, II*
-  /// (4 values per beam), identical on every rank.
+  /// (4 values per beam), identical on every rank.  Memory of the whole
+  /// lattice on every rank: for tests and the end of modest runs.
   std::vector<double> beam_states() const {
     std::vector<double> here(4 * std::size_t(beam_count_), 0.0), all(here.size());
     for_each_owned_beam([&](int b, const double* s) {
@@ -304,7 +301,8 @@ public:
     return all;
   }
 
-  /// Collective.  Per element (tag - 1): x (3), v (3), omega (3), q (4).
+  /// Collective.  Per element (tag - 1): x (3), v (3), omega (3), q (4), on
+  /// every rank (as beam_states(): whole-lattice memory).
   std::vector<double> element_states() const {
     const int nlocal = lammps_extract_setting(lmp_, "nlocal");
     const int* tag = static_cast<int*>(lammps_extract_atom(lmp_, "id"));
