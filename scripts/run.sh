@@ -30,5 +30,21 @@ build/examples/cylinder_tension --quick --vtk-every 5000 --out "$results/cylinde
   "$results/cylinder_tension/stress_strain.png"
 
 echo
+echo "== tension, unloading, compression with and without closure (paper 3.3, Fig. 13), quick size"
+build/examples/tension_compression --quick --out "$results/tension_compression"
+/usr/bin/python3 scripts/plot_stress_strain.py "$results/tension_compression/closure/stress_strain.csv" \
+  "$results/tension_compression/no_closure/stress_strain.csv" "$results/tension_compression/stress_strain.png"
+
+echo
+echo "== cylinder in compression, free ends (paper 3.3, Fig. 16), quick size: 600 elements at 250 mm/s"
+build/examples/cylinder_compression --quick --ends free --out "$results/cylinder_compression"
+/usr/bin/python3 scripts/plot_stress_strain.py "$results/cylinder_compression/stress_strain.csv" \
+  "$results/cylinder_compression/stress_strain.png"
+
+echo
+echo "== convergence with the element count (paper Fig. 10-11), quick sizes: 300 and 600 elements, 2 seeds"
+build/examples/convergence --quick --out "$results/convergence"
+
+echo
 echo "Results (CSV, summary.json, PNG, VTK) are in $(cd "$results" && pwd)/:"
 for d in "$results"/*/; do echo "  $d"; done

@@ -1,0 +1,57 @@
+// Command-line options and summary.json keys the cylinder test programs share
+// (cylinder_tension, convergence, tension_compression, cylinder_compression).
+#pragma once
+
+#include "cylinder_test.hpp"
+#include "example_cli.hpp"
+
+#include <string>
+
+namespace dbm {
+namespace examples {
+
+/// The material, time step and loading-speed options of a cylinder test.
+inline void add_cylinder_options(CLI::App& app, cylinder_test_options& o) {
+  app.add_option("--speed", o.speed, "elongation (shortening) rate, m/s (paper: 1.6e-3)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--E-mu", o.E_mu, "micro Young modulus, Pa")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--r-mu", o.r_mu, "beam radius ratio")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--nu-mu", o.nu_mu, "micro Poisson ratio")->capture_default_str();
+  app.add_option("--Gf", o.G_f, "G_f,I, J/m^2")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--eps-e", o.eps_e, "eps_e,I")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--alpha", o.alpha, "alpha")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--dt-ratio", o.dt_ratio, "dt / dt_crit, in (0, 1)")->capture_default_str();
+  app.add_option("--max-strain", o.max_strain, "|strain| at which the run stops if it has not ended")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+}
+
+/// What every cylinder test records in summary.json.
+inline void set_cylinder_summary(summary& sum, const cylinder_test_options& o, const cylinder_test_result& r) {
+  sum.set("elements", r.elements).set("beams", r.beams).set("steps", r.steps);
+  sum.set("dt", r.dt).set("dt_crit", r.dt_crit).set("dt_ratio", o.dt_ratio);
+  sum.set("coordination", r.coordination).set("raised_beams", r.raised_beams);
+  sum.set("program", to_string(o.program)).set("ends", to_string(o.ends));
+  sum.set("speed_m_s", o.speed).set("E_mu_Pa", o.E_mu).set("r_mu", o.r_mu).set("nu_mu", o.nu_mu);
+  sum.set("G_f_I_J_m2", o.G_f).set("eps_e_I", o.eps_e).set("alpha", o.alpha);
+  sum.set("peak_stress_Pa", r.peak_stress).set("peak_strain", r.peak_strain);
+  sum.set("peak_compressive_stress_Pa", r.peak_compressive_stress)
+      .set("peak_compressive_strain", r.peak_compressive_strain);
+  sum.set("Gf_J_m2", r.Gf).set("completed", r.completed).set("max_energy_error", r.max_energy_error);
+  sum.set("run_wall_s", r.wall_s);
+  if (!r.curve.empty()) {
+    const auto& e = r.curve.back().energy;
+    sum.set("energy", nlohmann::json{{"kinetic_J", e.kinetic}, {"elastic_J", e.elastic},
+                                     {"dissipated_J", e.dissipated}, {"damping_J", e.damping},
+                                     {"external_work_J", e.external_work}});
+  }
+  nlohmann::json snaps = nlohmann::json::array();
+  for (std::size_t k = 0; k < r.snapshots.size(); ++k) {
+    const auto& d = r.snapshots[k];
+    snaps.push_back({{"file", "damage_" + std::to_string(k) + ".csv"}, {"label", d.label},
+                     {"step", d.step}, {"strain", d.strain}, {"stress_Pa", d.stress}});
+  }
+  sum.set("damage_snapshots", snaps);
+}
+
+}  // namespace examples
+}  // namespace dbm

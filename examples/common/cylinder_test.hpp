@@ -1,0 +1,466 @@
+// The specimen tests of paper section 3 on the cylinder (70 mm long, radius
+// 35 mm, axis z): set-up, end groups, stress and strain, loading programs and
+// the quantities the paper reads off the curves.  The example programs
+// (cylinder_tension, convergence, tension_compression, cylinder_compression)
+// and tests/unit/test_cylinder_tests.cpp run the same code.  Needs the
+// specimen builder (voro++) and nothing of the examples' command line.
+//
+// Set-up: the elements within one minimum distance of each end face form the
+// end groups ("bottom", "top").  They move axially at -+ speed / 2, so that the
+// elongation rate is `speed`.  Free ends (paper Fig. 14 left, frictionless
+// plates): only the axial velocity is imposed.  Clamped ends (Fig. 14 right):
+// the lateral velocities and the three rotations are held at zero as well.
+//
+// Measurements: stress = mean axial reaction of the two ends / section area
+// (tension positive); strain = imposed elongation / distance between the mean
+// heights of the two end groups; G_f = area under the stress-displacement curve
+// of the tensile part (paper 3.2, Table 4), the work per unit section.
+#pragma once
+
+#include <dbm/lattice.hpp>
+#include <dbm/lattice/specimen.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace dbm {
+namespace examples {
+
+/// Damage, both pseudo modes, closure (the paper's model).
+using with_closure = dbm::model<dbm::effect::all>;
+/// The same without the unilateral effect (paper 3.3, Fig. 13 "without closure").
+using without_closure = dbm::model<dbm::effect::damage | dbm::effect::mode_II | dbm::effect::torsion>;
+
+enum class end_condition { free, clamped };
+
+inline end_condition parse_end_condition(const std::string& s) {
+  if (s == "free") return end_condition::free;
+  if (s == "clamped") return end_condition::clamped;
+  throw std::invalid_argument("--ends must be 'free' or 'clamped', not '" + s + "'");
+}
+inline const char* to_string(end_condition e) { return e == end_condition::free ? "free" : "clamped"; }
+
+enum class loading_program {
+  tension,                   ///< monotonic elongation to complete failure (Fig. 7)
+  compression,               ///< monotonic shortening past the peak (Fig. 16)
+  tension_unload_compression ///< tension past the peak, then reversed into compression (Fig. 13)
+};
+inline const char* to_string(loading_program p) {
+  switch (p) {
+    case loading_program::tension: return "tension";
+    case loading_program::compression: return "compression";
+    default: return "tension_unload_compression";
+  }
+}
+
+struct cylinder_test_options {
+  // Specimen (paper 3.2).
+  int elements = 600;
+  std::uint64_t seed = 1;
+  double radius = 0.035, length = 0.070;
+  // Micro parameters: elastic ones calibrated for this lattice (docs/calibration.md),
+  // damage ones the paper's (3.2).
+  double E_mu = 100.3e9, r_mu = 0.4286, nu_mu = 0.3;
+  double G_f = 50, eps_e = 8e-5, alpha = 8;
+  double dt_ratio = 0.1;
+  double damping = 0;  ///< local numerical damping (only with effect::damping in the model)
+  /// Keep the last finite state on disk every checkpoint_every steps (0: never).
+  std::string checkpoint_path;
+  long checkpoint_every = 0;
+  // Loading.
+  loading_program program = loading_program::tension;
+  end_condition ends = end_condition::free;
+  double speed = 1.6e-3;  ///< elongation (or shortening) rate of the specimen, m/s (paper: 1.6e-3)
+  double max_strain = 2e-3;  ///< |strain| at which the run stops if it has not ended otherwise
+  /// Tension: complete failure when the stress is below this fraction of the peak,
+  /// past twice the peak strain.
+  double failure_fraction = 0.01;
+  /// Compression: the run ends when |stress| is below this fraction of the compressive
+  /// peak, past the peak (the paper's curves stop in the softening).  Going on would
+  /// record the collapse of the broken specimen, whose impacts give spikes of stress
+  /// above the real peak (measured: 70 MPa spikes after a 35 MPa peak).
+  double compression_end_fraction = 0.3;
+  /// Tension-unload-compression: the elongation reverses when the post-peak stress
+  /// has fallen to this fraction of the peak ...
+  double unload_fraction = 0.5;
+  /// ... and the run ends when the compressive stress reaches this multiple of the
+  /// tensile peak, or at a strain of -max_strain.
+  double compress_to = 2.0;
+  /// The reversal of the end velocity is a linear ramp over this time (s): an
+  /// instantaneous jump would send a stress wave through the specimen.
+  double reversal_ramp_s = 2e-5;
+  long samples = 2000;  ///< about this many points of the curve per max_strain
+  /// Damage snapshots past the peak, at these fractions of the peak stress
+  /// (paper Fig. 8 points a-c); one more at the end (point d).
+  std::vector<double> snapshot_fractions{0.95, 0.6, 0.25};
+};
+
+/// One point of the measured curve.
+struct curve_point {
+  long step = 0;
+  double time = 0, strain = 0, stress = 0, displacement = 0;
+  int broken = 0;
+  int leg = 0;  ///< 0: first loading, 1: after the reversal
+  lattice::energies energy;
+};
+
+/// Damage of every beam at one instant (beam order of the specimen).
+struct damage_snapshot {
+  std::string label;
+  long step = 0;
+  double strain = 0, stress = 0;
+  std::vector<float> D;
+  std::vector<unsigned char> broken;
+};
+
+/// A least-squares slope of stress against strain over part of the curve, and
+/// how many points it used (0: not measured; the slope is 0 then).
+struct slope_fit {
+  double slope = 0;
+  int points = 0;
+};
+
+struct cylinder_test_result {
+  int elements = 0, beams = 0, raised_beams = 0;
+  double coordination = 0, min_distance = 0, section_area = 0, gauge = 0;
+  double dt = 0, dt_crit = 0, wall_s = 0;
+  long steps = 0;
+  double peak_stress = 0, peak_strain = 0;                          ///< tensile peak
+  double peak_compressive_stress = 0, peak_compressive_strain = 0;  ///< magnitudes
+  double Gf = 0;  ///< J/m^2: area under the tensile stress-displacement curve
+  /// tension: complete failure reached; compression: the softening end reached;
+  /// tension-unload-compression: the compressive target or -max_strain reached.
+  bool completed = false;
+  double reversal_strain = 0, reversal_stress = 0;
+  slope_fit E_initial, E_unloading, E_compression;  ///< Fig. 13 stiffnesses (Pa)
+  /// Largest |kinetic + elastic + dissipated - work| / work over the run before
+  /// its end, with work = the area under the force-displacement curve: energy the
+  /// integration created or lost (a sign of a numerical instability when large).
+  double max_energy_error = 0;
+  std::vector<curve_point> curve;
+  std::vector<damage_snapshot> snapshots;
+  /// Reference midpoint of every beam (for plots of the damage pattern).
+  std::vector<Eigen::Vector3d> beam_midpoint;
+};
+
+/// Observer of a run: does nothing.  An observer has start() called once,
+/// sample() for each point of the curve and snapshot() for each damage
+/// snapshot, with the lattice; discard_snapshots() voids the snapshots so far.
+struct no_observer {
+  template <class Lattice>
+  void start(const Lattice&, const lattice::specimen&) {}
+  template <class Lattice>
+  void sample(const Lattice&, const curve_point&) {}
+  template <class Lattice>
+  void snapshot(const Lattice&, const damage_snapshot&) {}
+  /// The snapshots so far were not past the real peak: forget them.
+  void discard_snapshots() {}
+};
+
+namespace detail {
+
+inline slope_fit fit_slope(const std::vector<curve_point>& c, int leg, double s_lo, double s_hi,
+                           bool before_peak_only, double peak_strain) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (const auto& p : c) {
+    if (p.leg != leg || p.stress < s_lo || p.stress > s_hi) continue;
+    if (before_peak_only && p.strain > peak_strain) continue;
+    n += 1, sx += p.strain, sy += p.stress, sxx += p.strain * p.strain, sxy += p.strain * p.stress;
+  }
+  slope_fit f;
+  const double den = n * sxx - sx * sx;
+  if (n >= 3 && den > 0) f.slope = (n * sxy - sx * sy) / den, f.points = int(n);
+  return f;
+}
+
+inline void validate(const cylinder_test_options& o) {
+  using dbm::detail::require_positive;
+  require_positive("elements", double(o.elements));
+  require_positive("speed", o.speed);
+  require_positive("max_strain", o.max_strain);
+  require_positive("samples", double(o.samples));
+  if (!(o.failure_fraction > 0 && o.failure_fraction < 1))
+    throw parameter_error("failure_fraction", o.failure_fraction, "(0, 1)");
+  if (!(o.compression_end_fraction > 0 && o.compression_end_fraction < 1))
+    throw parameter_error("compression_end_fraction", o.compression_end_fraction, "(0, 1)");
+  if (!(o.unload_fraction > 0 && o.unload_fraction <= 1))
+    throw parameter_error("unload_fraction", o.unload_fraction, "(0, 1]");
+  require_positive("compress_to", o.compress_to);
+  if (!(o.reversal_ramp_s >= 0)) throw parameter_error("reversal_ramp_s", o.reversal_ramp_s, ">= 0");
+  for (double f : o.snapshot_fractions)
+    if (!(f > 0 && f < 1)) throw parameter_error("snapshot fraction", f, "(0, 1)");
+}
+
+}  // namespace detail
+
+/// The specimen of a test (seeded Voronoi cylinder, paper 3.2).
+inline lattice::specimen build_cylinder(const cylinder_test_options& o) {
+  lattice::specimen_options so;
+  so.seed = o.seed;
+  so.elements = o.elements;
+  so.r_mu = o.r_mu;
+  return lattice::build_specimen(lattice::cylinder{o.radius, o.length}, so);
+}
+
+/// Runs one test on the lattice of specimen s (built from o by build_cylinder).
+/// Beams whose damage law would snap back get the smallest admissible fracture
+/// energy plus 1% (snap_back_policy::raise_energy; counted in raised_beams).
+template <class Model, class Observer = no_observer>
+cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lattice::specimen& s,
+                                       Observer&& obs = Observer{}) {
+  namespace lt = dbm::lattice;
+  detail::validate(o);
+  const auto start = std::chrono::steady_clock::now();
+  lt::material m{o.E_mu, o.nu_mu, dbm::make_damage_parameters(o.G_f, o.eps_e, o.alpha)};
+  m.snap_back = lt::snap_back_policy::raise_energy;
+  lt::integrator<double, Model> lat(s, m, o.dt_ratio);
+  if constexpr (Model::damping) lat.set_damping(o.damping);
+  else if (o.damping > 0) throw parameter_error("damping", o.damping, "0 (the model has no effect::damping)");
+  if (o.checkpoint_every > 0) lat.set_checkpoint(o.checkpoint_path, o.checkpoint_every);
+
+  std::vector<int> bottom, top;
+  for (int i = 0; i < s.element_count(); ++i) {
+    if (s.position[i].z() < s.min_distance) bottom.push_back(i);
+    else if (s.position[i].z() > o.length - s.min_distance) top.push_back(i);
+  }
+  const int gb = lat.add_group("bottom", bottom), gt = lat.add_group("top", top);
+  // The elongation rate of the current leg, changed at the reversal; the groups
+  // read it through these functions at every step.
+  const double sign0 = o.program == loading_program::compression ? -1.0 : 1.0;
+  auto rate = std::make_shared<double>(sign0 * o.speed);
+  auto rate_before = std::make_shared<double>(sign0 * o.speed);
+  auto t_reversal = std::make_shared<double>(-1.0);
+  const double ramp = o.reversal_ramp_s;
+  auto elongation_rate = [rate, rate_before, t_reversal, ramp](double t) {
+    if (*t_reversal < 0 || ramp <= 0 || t >= *t_reversal + ramp) return *rate;
+    const double f = (t - *t_reversal) / ramp;
+    return *rate_before + f * (*rate - *rate_before);
+  };
+  lat.impose_velocity(gb, lt::dof::z, [elongation_rate](double t) { return -0.5 * elongation_rate(t); });
+  lat.impose_velocity(gt, lt::dof::z, [elongation_rate](double t) { return 0.5 * elongation_rate(t); });
+  if (o.ends == end_condition::clamped)
+    for (int g : {gb, gt})
+      for (lt::dof d : {lt::dof::x, lt::dof::y, lt::dof::rx, lt::dof::ry, lt::dof::rz})
+        lat.impose_velocity(g, d, 0.0);
+
+  auto mean_z = [&](const std::vector<int>& g) {
+    double z = 0;
+    for (int i : g) z += s.position[i].z();
+    return z / double(g.size());
+  };
+  cylinder_test_result r;
+  r.elements = s.element_count();
+  r.beams = s.beam_count();
+  r.raised_beams = lat.raised_beams();
+  r.coordination = s.mean_coordination();
+  r.min_distance = s.min_distance;
+  r.section_area = s.section_area;
+  r.gauge = mean_z(top) - mean_z(bottom);
+  r.dt = double(lat.dt());
+  r.dt_crit = double(lat.dt_crit());
+  r.beam_midpoint.reserve(s.beams.size());
+  for (const auto& b : s.beams) r.beam_midpoint.push_back(0.5 * (s.position[b.i] + s.position[b.j]));
+  obs.start(lat, s);
+
+  // The tension-unload-compression run goes further (there and back): a larger budget.
+  const double travel = o.program == loading_program::tension_unload_compression ? 3 * o.max_strain : o.max_strain;
+  const long max_steps = long(travel * r.gauge / o.speed / r.dt) + 1;
+  const long every = std::max(1L, long(o.max_strain * r.gauge / o.speed / r.dt) / o.samples);
+  auto take_snapshot = [&](const std::string& label, const curve_point& p) {
+    damage_snapshot d;
+    d.label = label, d.step = p.step, d.strain = p.strain, d.stress = p.stress;
+    d.D.reserve(lat.beams().size());
+    d.broken.reserve(lat.beams().size());
+    for (const auto& b : lat.beams()) {
+      d.D.push_back(float(b.damage.damage()));
+      d.broken.push_back(b.damage.broken ? 1 : 0);
+    }
+    obs.snapshot(lat, d);
+    r.snapshots.push_back(std::move(d));
+  };
+
+  std::size_t next_snapshot = 0;
+  int leg = 0;
+  double last_u = 0, last_stress = 0, work = 0;  // work: area of force-displacement / section
+  while (lat.steps() < max_steps) {
+    lat.run(every);
+    curve_point p;
+    p.step = lat.steps();
+    p.time = lat.time();
+    p.displacement = lat.imposed_displacement(gt, lt::dof::z) - lat.imposed_displacement(gb, lt::dof::z);
+    p.stress = 0.5 * (lat.reaction(gt)[2] - lat.reaction(gb)[2]) / s.section_area;
+    p.strain = p.displacement / r.gauge;
+    p.broken = lat.broken_count();
+    p.leg = leg;
+    p.energy = lat.energy();
+    const double dW = 0.5 * (p.stress + last_stress) * (p.displacement - last_u);
+    work += dW;
+    if (leg == 0 && o.program != loading_program::compression) r.Gf += dW;
+    last_u = p.displacement, last_stress = p.stress;
+    if (work > 0) {
+      const auto& e = p.energy;
+      const double stored = (e.kinetic + e.elastic + e.dissipated + e.damping - e.initial) / s.section_area;
+      r.max_energy_error = std::max(r.max_energy_error, std::abs(stored - work) / work);
+    }
+    if (!std::isfinite(p.stress))
+      throw numerical_error("cylinder test: non-finite stress at step " + std::to_string(p.step), p.step, -1, -1);
+    const bool new_peak = o.program == loading_program::compression ? -p.stress > r.peak_compressive_stress
+                                                                      : p.stress > r.peak_stress;
+    if (p.stress > r.peak_stress) r.peak_stress = p.stress, r.peak_strain = p.strain;
+    if (-p.stress > r.peak_compressive_stress) r.peak_compressive_stress = -p.stress, r.peak_compressive_strain = -p.strain;
+    // A dip before the real peak (the stress wave of the start) may have triggered
+    // post-peak snapshots: a higher peak of the first leg makes them void.
+    if (leg == 0 && new_peak && next_snapshot > 0) {
+      r.snapshots.clear();
+      next_snapshot = 0;
+      obs.discard_snapshots();
+    }
+    r.curve.push_back(p);
+    obs.sample(lat, p);
+
+    // Past the peak of the first leg: snapshots and the end conditions.
+    const bool compression = o.program == loading_program::compression;
+    const double peak = compression ? r.peak_compressive_stress : r.peak_stress;
+    const double peak_strain = compression ? r.peak_compressive_strain : r.peak_strain;
+    const double s_now = compression ? -p.stress : p.stress, e_now = compression ? -p.strain : p.strain;
+    if (leg == 0 && peak > 0 && e_now > peak_strain) {
+      while (next_snapshot < o.snapshot_fractions.size() && s_now < o.snapshot_fractions[next_snapshot] * peak) {
+        char label[48];
+        std::snprintf(label, sizeof label, "post-peak %.0f%%", 100 * o.snapshot_fractions[next_snapshot]);
+        take_snapshot(label, p);
+        ++next_snapshot;
+      }
+    }
+    if (o.program == loading_program::tension && p.strain > 2 * r.peak_strain &&
+        p.stress < o.failure_fraction * r.peak_stress) {
+      r.completed = true;
+      break;
+    }
+    if (compression && e_now > peak_strain && s_now < o.compression_end_fraction * peak) {
+      r.completed = true;
+      break;
+    }
+    if (o.program == loading_program::tension_unload_compression) {
+      if (leg == 0 && p.strain > r.peak_strain && p.stress < o.unload_fraction * r.peak_stress) {
+        leg = 1;
+        r.reversal_strain = p.strain, r.reversal_stress = p.stress;
+        *rate_before = *rate;
+        *rate = -o.speed;
+        *t_reversal = lat.time();
+      } else if (leg == 1 && -p.stress >= o.compress_to * r.peak_stress) {
+        r.completed = true;
+        break;
+      }
+    }
+    if (std::abs(p.strain) > o.max_strain && (leg == 1 || o.program != loading_program::tension_unload_compression)) {
+      // Without closure a cracked specimen may never reach the compressive target:
+      // the compressive leg is complete at -max_strain too.
+      r.completed = leg == 1;
+      break;
+    }
+  }
+  if (!r.curve.empty()) take_snapshot("end", r.curve.back());
+  r.steps = lat.steps();
+
+  // Fig. 13 stiffnesses: the first loading between 10% and 50% of the peak; the
+  // unloading between 80% and 20% of the stress at the reversal (leg 1, still in
+  // tension); the compressive reloading between 20% and 90% of its end stress.
+  r.E_initial = detail::fit_slope(r.curve, 0, 0.1 * r.peak_stress, 0.5 * r.peak_stress, true, r.peak_strain);
+  if (o.program == loading_program::tension_unload_compression && r.reversal_stress > 0) {
+    r.E_unloading = detail::fit_slope(r.curve, 1, 0.2 * r.reversal_stress, 0.8 * r.reversal_stress, false, 0);
+    r.E_compression = detail::fit_slope(r.curve, 1, -0.9 * r.peak_compressive_stress,
+                                        -0.2 * r.peak_compressive_stress, false, 0);
+  }
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+/// Builds the specimen of o and runs the test.
+template <class Model, class Observer = no_observer>
+cylinder_test_result run_cylinder_test(const cylinder_test_options& o, Observer&& obs = Observer{}) {
+  return run_cylinder_test<Model>(o, build_cylinder(o), std::forward<Observer>(obs));
+}
+
+/// Writes what the example programs write: DIR/stress_strain.csv (the curve and
+/// energies), at each damage snapshot a VTK pair DIR/vtk/damage_<k>_*.vtp and
+/// DIR/damage_<k>.csv (beam midpoints, D, broken: the damage pattern), and, with
+/// vtk_every > 0, a VTK series DIR/vtk/lattice_*.vtp every vtk_every steps.
+class file_observer {
+public:
+  file_observer(const std::string& dir, long vtk_every) : dir_(dir), vtk_every_(vtk_every) {
+    std::filesystem::create_directories(dir);
+    csv_ = std::make_unique<lattice::csv_writer>(
+        dir + "/stress_strain.csv",
+        std::vector<std::string>{"step", "time_s", "strain", "stress_Pa", "displacement_m", "leg",
+                                 "broken_beams", "kinetic_J", "elastic_J", "dissipated_J", "damping_J",
+                                 "external_work_J"},
+        20);
+  }
+
+  template <class Lattice>
+  void start(const Lattice& lat, const lattice::specimen& s) {
+    radius_ = s.radius;
+    for (const auto& b : s.beams) mid_.push_back(0.5 * (s.position[b.i] + s.position[b.j]));
+    if (vtk_every_ > 0) series_ = std::make_unique<lattice::vtk_series>(dir_ + "/vtk");
+    (void)lat;
+  }
+
+  template <class Lattice>
+  void sample(const Lattice& lat, const curve_point& p) {
+    const auto& e = p.energy;
+    csv_->row({double(p.step), p.time, p.strain, p.stress, p.displacement, double(p.leg), double(p.broken),
+               e.kinetic, e.elastic, e.dissipated, e.damping, e.external_work});
+    if (series_ && p.step >= next_vtk_) {
+      series_->write(lat, radius_);
+      next_vtk_ = p.step + vtk_every_;
+    }
+  }
+
+  template <class Lattice>
+  void snapshot(const Lattice& lat, const damage_snapshot& d) {
+    const std::string stem = "damage_" + std::to_string(count_++);
+    std::filesystem::create_directories(dir_ + "/vtk");
+    lattice::write_vtk(dir_ + "/vtk/" + stem, lat, radius_);
+    lattice::csv_writer c(dir_ + "/" + stem + ".csv", {"x_m", "y_m", "z_m", "D", "broken"}, 4096);
+    for (std::size_t b = 0; b < d.D.size(); ++b)
+      c.row({mid_[b].x(), mid_[b].y(), mid_[b].z(), double(d.D[b]), double(d.broken[b])});
+    labels_.push_back({stem, d.label, d.step, d.strain, d.stress});
+  }
+
+  /// Later snapshots overwrite the files of the voided ones.
+  void discard_snapshots() {
+    count_ = 0;
+    labels_.clear();
+  }
+
+  struct written {
+    std::string stem, label;
+    long step;
+    double strain, stress;
+  };
+  const std::vector<written>& snapshots() const { return labels_; }
+  void flush() { csv_->flush(); }
+
+private:
+  std::string dir_;
+  long vtk_every_;
+  long next_vtk_ = 0;
+  int count_ = 0;
+  std::vector<double> radius_;
+  std::vector<Eigen::Vector3d> mid_;
+  std::unique_ptr<lattice::csv_writer> csv_;
+  std::unique_ptr<lattice::vtk_series> series_;
+  std::vector<written> labels_;
+};
+
+}  // namespace examples
+}  // namespace dbm

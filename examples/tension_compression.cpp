@@ -1,0 +1,100 @@
+// Tension, unloading and compression of the cylinder of paper 3.3 (Fig. 13):
+// the unilateral effect.  The specimen is stretched past its peak until the
+// stress has fallen to --unload-at of the peak, then the end velocity reverses
+// (a short ramp) and the specimen is compressed until the compressive stress
+// reaches --compress-to times the tensile peak.  With closure (eq 13-14) the
+// compressive reloading recovers the initial stiffness; without it, it keeps
+// the damaged stiffness of the unloading.
+//
+//   tension_compression [--closure on|off|both] [--unload-at F] [--compress-to F]
+//                       [cylinder options] [common options]
+//
+// Writes DIR/<closure|no_closure>/stress_strain.csv, damage snapshots, and
+// DIR/summary.json with, per case, the three stiffnesses (initial loading,
+// unloading, compressive reloading; least-squares slopes, Pa) and their ratios.
+// Exit status 0 when every case reached its compressive target or -max_strain, 2 otherwise.
+#include "common/cylinder_cli.hpp"
+
+#include <cstdio>
+
+namespace {
+
+namespace ex = dbm::examples;
+
+template <class Model>
+nlohmann::json run_case(const ex::common_options& opt, const ex::cylinder_test_options& o,
+                        const dbm::lattice::specimen& s, const std::string& name, bool& all_completed) {
+  const std::string dir = opt.out + "/" + name;
+  ex::file_observer files(dir, opt.vtk_every);
+  const auto r = ex::run_cylinder_test<Model>(o, s, files);
+  files.flush();
+  ex::summary sum;
+  sum.set_options(opt);
+  ex::set_cylinder_summary(sum, o, r);
+  sum.write(dir);
+  all_completed = all_completed && r.completed;
+  const double E0 = r.E_initial.slope;
+  std::printf("%-10s peak %.4g Pa; reversal at strain %.4g (stress %.4g Pa); E initial %.4g, unloading %.4g, "
+              "compression %.4g GPa (%.3f x initial); %s, %.1f s\n",
+              name.c_str(), r.peak_stress, r.reversal_strain, r.reversal_stress, E0 / 1e9,
+              r.E_unloading.slope / 1e9, r.E_compression.slope / 1e9, E0 > 0 ? r.E_compression.slope / E0 : 0.0,
+              r.completed ? "compressive leg done" : "NOT done", r.wall_s);
+  return {{"peak_stress_Pa", r.peak_stress},
+          {"Gf_J_m2", r.Gf},
+          {"reversal_strain", r.reversal_strain},
+          {"reversal_stress_Pa", r.reversal_stress},
+          {"peak_compressive_stress_Pa", r.peak_compressive_stress},
+          {"E_initial_Pa", E0},
+          {"E_unloading_Pa", r.E_unloading.slope},
+          {"E_compression_Pa", r.E_compression.slope},
+          {"unloading_over_initial", E0 > 0 ? r.E_unloading.slope / E0 : 0.0},
+          {"compression_over_initial", E0 > 0 ? r.E_compression.slope / E0 : 0.0},
+          {"fit_points", {r.E_initial.points, r.E_unloading.points, r.E_compression.points}},
+          {"completed", r.completed},
+          {"steps", r.steps},
+          {"run_wall_s", r.wall_s}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dbm cylinder tension, unloading and compression (paper 3.3, Fig. 13)"};
+  ex::common_options opt;
+  ex::add_common_options(app, opt, "results/tension_compression",
+                         "600 elements at 50 mm/s, both cases: about a minute");
+  ex::cylinder_test_options o;
+  ex::add_cylinder_options(app, o);
+  std::string closure = "both";
+  app.add_option("--closure", closure, "closure model: on, off or both")->capture_default_str()
+      ->check(CLI::IsMember({"on", "off", "both"}));
+  app.add_option("--unload-at", o.unload_fraction, "reverse when the post-peak stress is this fraction of the peak")
+      ->capture_default_str();
+  app.add_option("--compress-to", o.compress_to, "end at this compressive stress, in tensile peaks")
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  if (opt.quick && app.count("--speed") == 0) o.speed = 0.05;
+  // Without closure the compressive leg runs to -max_strain: shorter in a quick run.
+  if (opt.quick && app.count("--max-strain") == 0) o.max_strain = 1.2e-3;
+  o.elements = opt.elements > 0 ? opt.elements : (opt.quick ? 600 : 5700);
+  o.seed = opt.seed;
+  o.program = ex::loading_program::tension_unload_compression;
+  try {
+    const auto s = ex::build_cylinder(o);
+    std::printf("cylinder R 35 mm x 70 mm: %d elements, %d beams; speed %g m/s, alpha %g\n", s.element_count(),
+                s.beam_count(), o.speed, o.alpha);
+    ex::summary sum;
+    sum.set_options(opt);
+    bool completed = true;
+    nlohmann::json cases = nlohmann::json::object();
+    if (closure != "off") cases["closure"] = run_case<ex::with_closure>(opt, o, s, "closure", completed);
+    if (closure != "on") cases["no_closure"] = run_case<ex::without_closure>(opt, o, s, "no_closure", completed);
+    sum.set("elements", s.element_count()).set("beams", s.beam_count()).set("steps", nullptr).set("dt", nullptr);
+    sum.set("speed_m_s", o.speed).set("alpha", o.alpha).set("unload_fraction", o.unload_fraction);
+    sum.set("compress_to", o.compress_to).set("cases", cases).set("completed", completed);
+    std::printf("wrote %s\n", sum.write(opt.out).c_str());
+    return completed ? 0 : 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tension_compression: %s\n", e.what());
+    return 1;
+  }
+}

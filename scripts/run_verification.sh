@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Reruns every specimen test that docs/verification.md reports (paper section 3),
+# then makes its plots (scripts/plot_verification.py -> docs/img/verification_*.png).
+# About 20 minutes on one core of an idle machine; one run at a time, one thread.
+#
+#   scripts/run_verification.sh [RESULTS_DIR]      (default: results/verification)
+#
+# DBM_BUILD_DIR=DIR uses an existing Release build instead of building build/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-results/verification}
+build=${DBM_BUILD_DIR:-build}
+if [ -z "${DBM_BUILD_DIR:-}" ]; then
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DDBM_BUILD_TESTS=OFF -DDBM_BUILD_BENCHMARKS=OFF >/dev/null
+  cmake --build "$build" -j2 --target cylinder_tension convergence tension_compression cylinder_compression
+fi
+bin=$build/examples
+export OMP_NUM_THREADS=1
+mkdir -p "$out"
+log() { echo "== $*"; }
+
+# 1. Tension (Fig. 7-9, Table 4): 600 elements at 50 mm/s, five seeds; 1700 elements, seed 1.
+for s in 1 2 3 4 5; do
+  log "tension 600 elements, seed $s"
+  "$bin/cylinder_tension" --elements 600 --speed 0.05 --seed "$s" --out "$out/tension/n600_s$s" || true
+done
+log "tension 1700 elements, seed 1"
+"$bin/cylinder_tension" --elements 1700 --speed 0.05 --seed 1 --out "$out/tension/n1700_s1" || true
+
+# 2. Loading rate of the tension test: 600 elements, seed 1, at 25 and 100 mm/s (50 above).
+for v in 0.025 0.1; do
+  log "tension 600 elements at $v m/s"
+  "$bin/cylinder_tension" --elements 600 --speed "$v" --seed 1 --out "$out/rate/v$v" || true
+done
+
+# 3. eps_e,I for f_t = 4 MPa: f_t is linear in eps_e,I at fixed elastic parameters
+#    (paper 3.2), so the mean peak of the five 600-element runs gives the factor.
+eps=$(/usr/bin/python3 - "$out" <<'EOF'
+import json, sys
+p = [json.load(open(f"{sys.argv[1]}/tension/n600_s{s}/summary.json"))["peak_stress_Pa"] for s in range(1, 6)]
+print(f"{8e-5 * 4e6 / (sum(p) / len(p)):.4g}")
+EOF
+)
+log "tension 600 elements, seed 1, eps_e,I = $eps (derived for f_t = 4 MPa)"
+"$bin/cylinder_tension" --elements 600 --speed 0.05 --seed 1 --eps-e "$eps" --out "$out/eps_e/n600_s1" || true
+
+# 4. Alpha in tension (Fig. 12): 1700 elements at 100 mm/s, alpha 1, 2, 4 (no beam raised
+#    against snap-back) and 8 (the convergence run below).
+for a in 1 2 4; do
+  log "tension 1700 elements, alpha $a"
+  "$bin/cylinder_tension" --elements 1700 --speed 0.1 --seed 1 --alpha "$a" --out "$out/alpha_tension/a$a" || true
+done
+
+# 5. Tension, unloading, compression (Fig. 13), with and without closure: 600 elements at 50 mm/s.
+log "tension-unload-compression 600 elements"
+"$bin/tension_compression" --elements 600 --speed 0.05 --seed 1 --out "$out/tension_compression" || true
+
+# 6. Compression (Fig. 14-19): 600 elements at 250 mm/s, free and clamped ends, seeds 1-3 free;
+#    alpha 1, 2, 16 free (Fig. 19); free at 100 and 50 mm/s for the loading rate.
+for s in 1 2 3; do
+  log "compression free, seed $s"
+  "$bin/cylinder_compression" --elements 600 --speed 0.25 --seed "$s" --ends free --out "$out/compression/free_s$s" || true
+done
+log "compression clamped, seed 1"
+"$bin/cylinder_compression" --elements 600 --speed 0.25 --seed 1 --ends clamped --out "$out/compression/clamped_s1" || true
+for a in 1 2 16; do
+  log "compression free, alpha $a"
+  "$bin/cylinder_compression" --elements 600 --speed 0.25 --seed 1 --alpha "$a" --out "$out/compression/free_a$a" || true
+done
+for v in 0.1 0.05; do
+  log "compression free at $v m/s"
+  "$bin/cylinder_compression" --elements 600 --speed "$v" --seed 1 --out "$out/compression/free_v$v" || true
+done
+
+# 7. Convergence (Fig. 10-11) at 100 mm/s: 300, 600, 1700 elements, 3 seeds each; 5700, one seed.
+log "convergence 300, 600, 1700 elements x 3 seeds"
+"$bin/convergence" --sizes 300,600,1700 --seeds 3 --speed 0.1 --out "$out/convergence" || true
+log "convergence 5700 elements, seed 1"
+"$bin/convergence" --sizes 5700 --seeds 1 --speed 0.1 --out "$out/convergence_5700" || true
+
+/usr/bin/python3 scripts/plot_verification.py "$out" docs/img

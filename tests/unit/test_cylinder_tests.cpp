@@ -1,0 +1,235 @@
+// The specimen tests of paper section 3 at a small size (300 elements, fast
+// loading; examples/common/cylinder_test.hpp, the code of the example
+// programs): tension to complete failure with localised damage, G_f in its
+// measured band, compressive strength a multiple of the tensile one, clamped
+// ends stronger than free ones, the unilateral stiffness recovery with closure
+// and its absence without, alpha without influence on the tensile peak and with
+// one on the compressive peak.  The bands are measured values with margins;
+// docs/verification.md states them and the runs they come from.  Run with -s to
+// print the measured values.
+//
+// The lattice runs take seconds each in an optimised build and minutes under
+// AddressSanitizer at -O1: there (GCC and Clang define __SANITIZE_ADDRESS__ or
+// report the feature) only the input checks and one tiny run are kept.
+#ifdef DBM_TEST_HAVE_SPECIMEN
+#include "../../examples/common/cylinder_test.hpp"
+
+#include "support.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define DBM_CYLINDER_TESTS_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define DBM_CYLINDER_TESTS_SANITIZED 1
+#endif
+#endif
+
+namespace {
+
+namespace ex = dbm::examples;
+
+// 300 elements: 1822 beams for seed 1.  Tension at 100 mm/s, compression at
+// 250 mm/s (its peak strain is 10x larger): docs/verification.md, "Tests".
+ex::cylinder_test_options small(ex::loading_program p, double alpha = 8) {
+  ex::cylinder_test_options o;
+  o.elements = 300;
+  o.seed = 1;
+  o.program = p;
+  o.alpha = alpha;
+  o.speed = p == ex::loading_program::compression ? 0.25 : 0.1;
+  if (p == ex::loading_program::compression) o.max_strain = 1e-2;
+  return o;
+}
+
+#ifndef DBM_CYLINDER_TESTS_SANITIZED
+/// Fraction of the broken beams whose midpoint lies within +-length/10 of the
+/// median height of the broken beams: near 0.2 for damage spread over the
+/// height, near 1 for a crack in one plane normal to the axis.
+double localisation(const ex::cylinder_test_result& r, double length) {
+  const auto& d = r.snapshots.back();
+  std::vector<double> z;
+  for (std::size_t b = 0; b < d.broken.size(); ++b)
+    if (d.broken[b]) z.push_back(r.beam_midpoint[b].z());
+  if (z.empty()) return 0;
+  std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+  const double median = z[z.size() / 2];
+  const auto near = std::count_if(z.begin(), z.end(), [&](double v) { return std::abs(v - median) <= length / 10; });
+  return double(near) / double(z.size());
+}
+
+const ex::cylinder_test_result& tension_seed_1() {
+  // The post-peak tail is long at this size and its length changes with the last
+  // bits of the kernels (it is a cascade of beam ruptures): room up to 4e-3.
+  static const auto r = [] {
+    auto o = small(ex::loading_program::tension);
+    o.max_strain = 4e-3;
+    return ex::run_cylinder_test<ex::with_closure>(o);
+  }();
+  return r;
+}
+const ex::cylinder_test_result& compression_free_seed_1() {
+  static const auto r = ex::run_cylinder_test<ex::with_closure>(small(ex::loading_program::compression));
+  return r;
+}
+#endif
+
+}  // namespace
+
+TEST_SUITE("cylinder tests") {
+
+TEST_CASE("cylinder test options: bad input is refused with its name") {
+  CHECK_THROWS_WITH_AS(ex::parse_end_condition("sliding"), doctest::Contains("free"), std::invalid_argument);
+  CHECK(ex::parse_end_condition("clamped") == ex::end_condition::clamped);
+  auto o = small(ex::loading_program::tension);
+  o.speed = 0;
+  CHECK_THROWS_WITH_AS(ex::run_cylinder_test<ex::with_closure>(o), doctest::Contains("speed"), dbm::parameter_error);
+  o = small(ex::loading_program::tension);
+  o.unload_fraction = 1.5;
+  CHECK_THROWS_WITH_AS(ex::run_cylinder_test<ex::with_closure>(o), doctest::Contains("unload_fraction"),
+                       dbm::parameter_error);
+  o = small(ex::loading_program::tension);
+  o.snapshot_fractions = {0.5, 0};
+  CHECK_THROWS_AS(ex::run_cylinder_test<ex::with_closure>(o), dbm::parameter_error);
+  o = small(ex::loading_program::tension);
+  o.damping = 0.1;  // the model has no damping effect
+  CHECK_THROWS_WITH_AS(ex::run_cylinder_test<ex::with_closure>(o), doctest::Contains("damping"), dbm::parameter_error);
+}
+
+TEST_CASE("tiny cylinder in tension: a peak, then softening, finite throughout") {
+  // 80 elements at 400 mm/s: the smoke test that also runs under the sanitizers.
+  auto o = small(ex::loading_program::tension, 1);
+  o.elements = 80;
+  o.speed = 0.4;
+  const auto r = ex::run_cylinder_test<ex::with_closure>(o);
+  MESSAGE("80 elements: peak " << r.peak_stress << " Pa, G_f " << r.Gf << " J/m^2, final stress "
+          << r.curve.back().stress << " Pa, " << r.steps << " steps");
+  CHECK(r.peak_stress > 0);
+  CHECK(r.curve.back().stress < 0.5 * r.peak_stress);
+  CHECK(std::isfinite(r.Gf));
+  REQUIRE(r.snapshots.size() >= 1);
+  CHECK(r.snapshots.back().label == "end");
+}
+
+#ifndef DBM_CYLINDER_TESTS_SANITIZED
+
+TEST_CASE("tension: a peak, softening to complete failure, G_f in its band, damage in one plane") {
+  const auto& r = tension_seed_1();
+  const double loc = localisation(r, 0.070);
+  MESSAGE("tension 300 elements, 100 mm/s, seed 1: peak " << r.peak_stress << " Pa at strain " << r.peak_strain
+          << ", G_f " << r.Gf << " J/m^2, " << r.raised_beams << " raised beams, localisation " << loc
+          << ", final stress " << r.curve.back().stress);
+  REQUIRE(r.completed);
+  // A peak, then the stress falls to below 1% of it (complete failure).
+  CHECK(r.curve.back().stress < 0.01 * r.peak_stress);
+  CHECK(r.curve.back().strain > 2 * r.peak_strain);
+  // Peak: measured 3.11 MPa (seeds 1-3: 3.11, 3.90, 4.17 MPa).
+  CHECK(r.peak_stress > 2.5e6);
+  CHECK(r.peak_stress < 5.0e6);
+  // G_f: measured 165 J/m^2 (seeds 1-3: 165, 185, 195), band 0.8 x min to 1.2 x max.
+  CHECK(r.Gf > 132);
+  CHECK(r.Gf < 233);
+  // Before the peak the stress-displacement work is the energy the lattice holds.
+  double work = 0, u0 = 0, s0 = 0;
+  for (const auto& p : r.curve) {
+    work += 0.5 * (p.stress + s0) * (p.displacement - u0);
+    u0 = p.displacement, s0 = p.stress;
+    if (p.strain >= r.peak_strain) {
+      const auto& e = p.energy;
+      const double held = (e.kinetic + e.elastic + e.dissipated - e.initial) / r.section_area;
+      DBM_CHECK_CLOSE(held, work, 0.02, 0.0);
+      break;
+    }
+  }
+  // The broken beams gather in a band normal to the axis (paper Fig. 8-9): a
+  // fifth of the height holds most of them (uniform damage: about 0.2).
+  CHECK(loc > 0.4);
+  // The four damage snapshots past the peak (Fig. 8 a-d) are in order.
+  REQUIRE(r.snapshots.size() == 4);
+  for (std::size_t k = 1; k < r.snapshots.size(); ++k) CHECK(r.snapshots[k].step >= r.snapshots[k - 1].step);
+}
+
+TEST_CASE("alpha: no influence on the tensile peak, an influence on the compressive one") {
+  // alpha = 1 and 2: no beam of this lattice needs its fracture energy raised
+  // against snap-back (at alpha = 8, 862 of 1822 do, which changes the tension
+  // results; docs/verification.md).
+  double t[2], c[2];
+  const double alphas[2] = {1, 2};
+  for (int k = 0; k < 2; ++k) {
+    const auto rt = ex::run_cylinder_test<ex::with_closure>(small(ex::loading_program::tension, alphas[k]));
+    const auto rc = ex::run_cylinder_test<ex::with_closure>(small(ex::loading_program::compression, alphas[k]));
+    CHECK(rt.completed);
+    CHECK(rc.completed);
+    CHECK(rt.raised_beams <= 1);
+    t[k] = rt.peak_stress, c[k] = rc.peak_compressive_stress;
+  }
+  const double dt = std::abs(t[1] - t[0]) / t[0], dc = std::abs(c[1] - c[0]) / c[0];
+  MESSAGE("alpha 1 -> 2: tensile peak " << t[0] << " -> " << t[1] << " Pa (" << dt << "), compressive peak " << c[0]
+          << " -> " << c[1] << " Pa (" << dc << ")");
+  // Measured 0.3% in tension, 7% in compression.
+  CHECK(dt < 0.02);
+  CHECK(dc > 0.04);
+  CHECK(c[1] > c[0]);  // more mode II* energy, a stronger specimen in compression (Fig. 19)
+}
+
+TEST_CASE("compression: strength a multiple of the tensile one; clamped ends stronger than free ones") {
+  const auto& t = tension_seed_1();
+  const auto& f = compression_free_seed_1();
+  auto o = small(ex::loading_program::compression);
+  o.ends = ex::end_condition::clamped;
+  const auto c = ex::run_cylinder_test<ex::with_closure>(o);
+  const double ratio = f.peak_compressive_stress / t.peak_stress;
+  MESSAGE("compression 300 elements, 250 mm/s: free " << f.peak_compressive_stress << " Pa, clamped "
+          << c.peak_compressive_stress << " Pa; compression / tension " << ratio << ", localisation (free) "
+          << localisation(f, 0.070));
+  REQUIRE(f.completed);
+  REQUIRE(c.completed);
+  // Past the peak into the softening.
+  CHECK(-f.curve.back().stress < 0.3 * f.peak_compressive_stress);
+  // Measured 11.6 (seeds 1-3: 11.6, 8.6, 10.0; paper about 10).
+  CHECK(ratio > 7);
+  CHECK(ratio < 15);
+  // Measured 1.80.
+  CHECK(c.peak_compressive_stress > 1.2 * f.peak_compressive_stress);
+  // Compression damages the whole specimen rather than one plane (Fig. 15).
+  CHECK(localisation(f, 0.070) < 0.5 * localisation(t, 0.070));
+}
+
+TEST_CASE("tension, unloading, compression: closure restores the initial stiffness, none does not") {
+  auto o = small(ex::loading_program::tension_unload_compression);
+  o.max_strain = 1.2e-3;
+  const auto s = ex::build_cylinder(o);
+  const auto with = ex::run_cylinder_test<ex::with_closure>(o, s);
+  const auto without = ex::run_cylinder_test<ex::without_closure>(o, s);
+  for (const auto* r : {&with, &without}) {
+    REQUIRE(r->completed);
+    REQUIRE(r->E_initial.points >= 3);
+    REQUIRE(r->E_unloading.points >= 3);
+    REQUIRE(r->E_compression.points >= 3);
+  }
+  const double E0 = with.E_initial.slope;
+  MESSAGE("initial " << E0 << " Pa; with closure: unloading " << with.E_unloading.slope / E0 << ", compression "
+          << with.E_compression.slope / E0 << "; without: unloading " << without.E_unloading.slope / E0
+          << ", compression " << without.E_compression.slope / E0 << " (x initial)");
+  // Same lattice, same first loading: the closure acts only on the few damaged
+  // beams that the lateral contraction compresses (measured 0.25%).
+  DBM_CHECK_CLOSE(without.E_initial.slope, E0, 0.02, 0.0);
+  // The tensile unloading is damaged in both.
+  CHECK(with.E_unloading.slope < 0.3 * E0);
+  // With closure the compressive reloading is as stiff as the first loading
+  // (measured 1.08: the closed faces carry E0 A_voronoi / L0, more than the beam).
+  CHECK(with.E_compression.slope > 0.85 * E0);
+  CHECK(with.E_compression.slope < 1.5 * E0);
+  // Without closure it keeps the damaged stiffness of the unloading (measured 0.042 and 0.042).
+  CHECK(without.E_compression.slope < 0.3 * E0);
+  DBM_CHECK_CLOSE(without.E_compression.slope, without.E_unloading.slope, 0.3, 0.0);
+}
+
+#endif  // DBM_CYLINDER_TESTS_SANITIZED
+
+}  // TEST_SUITE
+
+#endif  // DBM_TEST_HAVE_SPECIMEN
