@@ -8,6 +8,7 @@ Runs that are missing are left out of the plots and marked "not run" in the tabl
 """
 import csv
 import json
+import math
 import os
 import sys
 
@@ -313,6 +314,37 @@ def broken_count(d):
     return int(float(rows[-1]["broken_beams"]))
 
 
+def energy_check(res, lines):
+    """Where the energy balance breaks: the first point past 2 J/m^2 of work where
+    kinetic + elastic + dissipated differs from the stress-displacement work by more than 5%
+    and 20% (the integrator's own external work is not used: see docs/verification.md)."""
+    runs = [("tension", f"n600_s{s}") for s in range(1, 6)] + [("tension", "n1700_s1"),
+            ("convergence_5700", "n5700_s1"), ("tension_compression", "closure"),
+            ("tension_compression", "no_closure"), ("compression", "free_s1"), ("compression", "clamped_s1"),
+            ("compression", "free_v0.05")]
+    lines.append("| run | work at the end (J/m^2) | first > 5%: strain, stress / peak, work so far | first > 20%: strain, stress / peak, work so far |")
+    lines.append("|---|---:|---|---|")
+    area = math.pi * RADIUS ** 2
+    for sub, name in runs:
+        path = os.path.join(res, sub, name, "stress_strain.csv")
+        if not os.path.exists(path):
+            continue
+        rows = list(csv.DictReader(open(path)))
+        peak = max(abs(float(r["stress_Pa"])) for r in rows)
+        work, u0, s0, first = 0.0, 0.0, 0.0, {}
+        for r in rows:
+            u, st = float(r["displacement_m"]), float(r["stress_Pa"])
+            work += 0.5 * (st + s0) * (u - u0)
+            u0, s0 = u, st
+            held = (float(r["kinetic_J"]) + float(r["elastic_J"]) + float(r["dissipated_J"])) / area
+            if work > 2:
+                err = abs(held - work) / work
+                for th in (0.05, 0.2):
+                    if err > th and th not in first:
+                        first[th] = f"{float(r['strain']):.3g}, {st / peak:.2f}, {work:.1f}"
+        lines.append(f"| {sub}/{name} | {work:.1f} | {first.get(0.05, 'never')} | {first.get(0.2, 'never')} |")
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
@@ -338,6 +370,8 @@ def main():
     fig_damage_heights(res, img, ("compression", "free_s1"),
                        "Compression, free ends, 600 elements: damaged beams by height (paper Fig. 15)",
                        "verification_compression_damage_heights.png")
+    lines += ["", "## energy balance"]
+    energy_check(res, lines)
     out = os.path.join(res, "numbers.md")
     open(out, "w").write("\n".join(lines) + "\n")
     print("\n".join(lines))
