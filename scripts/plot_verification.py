@@ -43,7 +43,8 @@ def fig_tension(res, img, lines):
     ax = axes[0]
     lines.append("| run | elements | beams | raised | speed (m/s) | peak (MPa) | peak strain | G_f (J/m^2) | failed | wall (s) |")
     lines.append("|---|---:|---:|---:|---:|---:|---:|---:|---|---:|")
-    runs = [(f"n600_s{s}", f"600, seed {s}") for s in range(1, 6)] + [("n1700_s1", "1700, seed 1")]
+    runs = [(f"n600_s{s}", f"600, seed {s}") for s in range(1, 6)] + [("n1700_s1", "1700, seed 1")] + \
+        [(f"n5700_s{s}", f"5700, seed {s}") for s in range(1, 4)]
     for name, label in runs:
         d = os.path.join(res, "tension", name)
         if not has(d):
@@ -70,7 +71,7 @@ def fig_tension(res, img, lines):
                      f"{j['Gf_J_m2']:.1f} | {'yes' if j['completed'] else 'no'} | {j['wall_s']:.0f} |")
     ax.set_xlabel("strain (x 1e-3)")
     ax.set_ylabel("stress (MPa)")
-    ax.set_title("Tension, 50 mm/s (paper Fig. 9: 5700 elements, 1.6 mm/s)")
+    ax.set_title("Tension, 50 mm/s (paper Fig. 9: 5700 elements, 1.6 mm/s)", fontsize=10)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     ax = axes[1]
@@ -278,7 +279,8 @@ def fig_compression(res, img, lines):
     cases = [("free_s1", "free, seed 1", 0, 1), ("free_s2", "free, seed 2", 0, 2), ("free_s3", "free, seed 3", 0, 3),
              ("clamped_s1", "clamped, seed 1", 0, 1), ("free_a1", "free, alpha 1", 1, 1),
              ("free_a2", "free, alpha 2", 1, 1), ("free_s1", "free, alpha 8", 1, 1), ("free_a16", "free, alpha 16", 1, 1),
-             ("free_v0.1", "free, 100 mm/s", 0, 1), ("free_v0.05", "free, 50 mm/s", 0, 1)]
+             ("free_v0.1", "free, 100 mm/s", 0, 1), ("free_v0.05", "free, 50 mm/s", 0, 1),
+             ("free_v0.025", "free, 25 mm/s", 0, 1), ("free_v0.0125", "free, 12.5 mm/s", 0, 1)]
     for name, label, panel, seed in cases:
         d = os.path.join(base, name)
         if not has(d):
@@ -321,7 +323,7 @@ def energy_check(res, lines):
     runs = [("tension", f"n600_s{s}") for s in range(1, 6)] + [("tension", "n1700_s1"),
             ("convergence_5700", "n5700_s1"), ("tension_compression", "closure"),
             ("tension_compression", "no_closure"), ("compression", "free_s1"), ("compression", "clamped_s1"),
-            ("compression", "free_v0.05")]
+            ("compression", "free_v0.05"), ("compression", "free_v0.0125"), ("tension", "n5700_s1")]
     lines.append("| run | work at the end (J/m^2) | first > 5%: strain, stress / peak, work so far | first > 20%: strain, stress / peak, work so far |")
     lines.append("|---|---:|---|---|")
     area = math.pi * RADIUS ** 2
@@ -358,6 +360,9 @@ def main():
     fig_damage_heights(res, img, ("tension", "n1700_s1"),
                        "Tension, 1700 elements, seed 1: damaged beams by height",
                        "verification_tension_damage_1700.png")
+    fig_damage_heights(res, img, ("tension", "n5700_s1"),
+                       "Tension, 5700 elements, seed 1: damaged beams by height",
+                       "verification_tension_damage_5700.png")
     lines += ["", "## convergence"]
     fig_convergence(res, img, lines)
     lines += ["", "## alpha in tension"]

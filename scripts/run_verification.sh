@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Reruns every specimen test that docs/verification.md reports (paper section 3),
 # then makes its plots (scripts/plot_verification.py -> docs/img/verification_*.png).
-# About 20 minutes on one core of an idle machine; one run at a time, one thread.
+# About 25 minutes on one core; one run at a time, one thread.
 #
 #   scripts/run_verification.sh [RESULTS_DIR]      (default: results/verification)
 #
@@ -19,13 +19,18 @@ export OMP_NUM_THREADS=1
 mkdir -p "$out"
 log() { echo "== $*"; }
 
-# 1. Tension (Fig. 7-9, Table 4): 600 elements at 50 mm/s, five seeds; 1700 elements, seed 1.
+# 1. Tension (Fig. 7-9, Table 4): 600 elements at 50 mm/s, five seeds; 1700 elements, seed 1;
+#    5700 elements, seeds 1-3.
 for s in 1 2 3 4 5; do
   log "tension 600 elements, seed $s"
   "$bin/cylinder_tension" --elements 600 --speed 0.05 --seed "$s" --out "$out/tension/n600_s$s" || true
 done
 log "tension 1700 elements, seed 1"
 "$bin/cylinder_tension" --elements 1700 --speed 0.05 --seed 1 --out "$out/tension/n1700_s1" || true
+for s in 1 2 3; do
+  log "tension 5700 elements, seed $s"
+  "$bin/cylinder_tension" --elements 5700 --speed 0.05 --seed "$s" --out "$out/tension/n5700_s$s" || true
+done
 
 # 2. Loading rate of the tension test: 600 elements, seed 1, at 25 and 100 mm/s (50 above).
 for v in 0.025 0.1; do
@@ -56,7 +61,7 @@ log "tension-unload-compression 600 elements"
 "$bin/tension_compression" --elements 600 --speed 0.05 --seed 1 --out "$out/tension_compression" || true
 
 # 6. Compression (Fig. 14-19): 600 elements at 250 mm/s, free and clamped ends, seeds 1-3 free;
-#    alpha 1, 2, 16 free (Fig. 19); free at 100 and 50 mm/s for the loading rate.
+#    alpha 1, 2, 16 free (Fig. 19); free at 100, 50, 25 and 12.5 mm/s for the loading rate.
 for s in 1 2 3; do
   log "compression free, seed $s"
   "$bin/cylinder_compression" --elements 600 --speed 0.25 --seed "$s" --ends free --out "$out/compression/free_s$s" || true
@@ -67,7 +72,7 @@ for a in 1 2 16; do
   log "compression free, alpha $a"
   "$bin/cylinder_compression" --elements 600 --speed 0.25 --seed 1 --alpha "$a" --out "$out/compression/free_a$a" || true
 done
-for v in 0.1 0.05; do
+for v in 0.1 0.05 0.025 0.0125; do
   log "compression free at $v m/s"
   "$bin/cylinder_compression" --elements 600 --speed "$v" --seed 1 --out "$out/compression/free_v$v" || true
 done
