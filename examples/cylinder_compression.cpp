@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
   namespace ex = dbm::examples;
   CLI::App app{"dbm cylinder compression, free or clamped ends (paper 3.3)"};
   ex::common_options opt;
-  ex::add_common_options(app, opt, "results/cylinder_compression", "600 elements at 250 mm/s: about 20 s");
+  ex::add_common_options(app, opt, "results/cylinder_compression", "600 elements at 250 mm/s");
   ex::cylinder_test_options o;
   o.max_strain = 1e-2;
   ex::add_cylinder_options(app, o);

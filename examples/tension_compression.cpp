@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   CLI::App app{"dbm cylinder tension, unloading and compression (paper 3.3, Fig. 13)"};
   ex::common_options opt;
   ex::add_common_options(app, opt, "results/tension_compression",
-                         "600 elements at 50 mm/s, both cases: about a minute");
+                         "600 elements at 50 mm/s, both cases, compressed to -1.2e-3");
   ex::cylinder_test_options o;
   ex::add_cylinder_options(app, o);
   std::string closure = "both";
