@@ -20,7 +20,7 @@
 
 namespace {
 
-template <class Model>
+template <class Model, class T = double>
 int run(const dbm::examples::common_options& opt, dbm::examples::cylinder_test_options o) {
   namespace ex = dbm::examples;
   ex::summary sum;
@@ -38,7 +38,7 @@ int run(const dbm::examples::common_options& opt, dbm::examples::cylinder_test_o
               s.beam_count(), s.mean_coordination());
   std::printf("E_mu = %.4g Pa, r_mu = %.4g, nu_mu = %.3g; G_f,I = %g J/m^2, eps_e,I = %g, alpha = %g; "
               "speed %g m/s\n", o.E_mu, o.r_mu, o.nu_mu, o.G_f, o.eps_e, o.alpha, o.speed);
-  const auto r = ex::run_cylinder_test<Model>(o, s, files);
+  const auto r = ex::run_cylinder_test<Model, ex::file_observer&, T>(o, s, files);
   files.flush();
   std::printf("%d beams raised to the snap-back bound; dt = %.4g s (%g dt_crit)\n", r.raised_beams, r.dt,
               o.dt_ratio);
@@ -63,9 +63,24 @@ int main(int argc, char** argv) {
   app.add_option("--damping", o.damping, "local numerical damping in [0, 1) (0: off)")->capture_default_str();
   app.add_option("--checkpoint-every", o.checkpoint_every, "write DIR/checkpoint.bin every K steps")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
+  // The accuracy-cost knobs (docs/accuracy-cost.md): curvilinear rule and scalar type.
+  std::string rule = "second_order", precision = "double";
+  app.add_option("--rule", rule, "curvilinear rule: second_order (default), gl2, gl3, gl5")
+      ->check(CLI::IsMember({"second_order", "gl2", "gl3", "gl5"}));
+  app.add_option("--precision", precision, "scalar type of the lattice: double (default) or float")
+      ->check(CLI::IsMember({"double", "float"}));
   CLI11_PARSE(app, argc, argv);
   if (opt.quick && app.count("--speed") == 0) o.speed = 0.05;
   try {
+    namespace fx = dbm::effect;
+    namespace cv = dbm::curvilinear;
+    if (rule != "second_order" || precision != "double") {
+      if (o.damping > 0) throw dbm::parameter_error("damping", o.damping, "0 with --rule or --precision");
+      if (precision == "float") return run<dbm::model<>, float>(opt, o);
+      if (rule == "gl2") return run<dbm::model<fx::all, cv::gauss_legendre<2>>>(opt, o);
+      if (rule == "gl3") return run<dbm::model<fx::all, cv::gauss_legendre<3>>>(opt, o);
+      return run<dbm::model<fx::all, cv::gauss_legendre<5>>>(opt, o);
+    }
     return o.damping > 0 ? run<dbm::model<dbm::effect::all | dbm::effect::damping>>(opt, o)
                          : run<dbm::model<>>(opt, o);
   } catch (const std::exception& e) {

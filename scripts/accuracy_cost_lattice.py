@@ -42,8 +42,7 @@ INTRO = "# Accuracy against cost\n"
 BASE = {"elements": 600, "seed": 1, "speed": 0.05, "dt-ratio": 0.1, "rule": "second_order",
         "precision": "double", "damping": 0.0}
 KNOBS = {
-    "a": ("curvilinear rule", "rule", ["gauss_legendre<5>", "gauss_legendre<3>", "gauss_legendre<2>",
-                                       "second_order"]),
+    "a": ("curvilinear rule", "rule", ["gl5", "gl3", "gl2", "second_order"]),
     "b": ("dt / dt_crit", "dt-ratio", [0.05, 0.1, 0.2, 0.3, 0.5]),
     "c": ("element count", "elements", [5700, 1700, 600]),
     "d": ("scalar type", "precision", ["double", "float"]),

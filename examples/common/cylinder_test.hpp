@@ -214,7 +214,8 @@ inline lattice::specimen build_cylinder(const cylinder_test_options& o) {
 /// Runs one test on the lattice of specimen s (built from o by build_cylinder).
 /// Beams whose damage law would snap back get the smallest admissible fracture
 /// energy plus 1% (snap_back_policy::raise_energy; counted in raised_beams).
-template <class Model, class Observer = no_observer>
+/// T: the integrator's scalar type (double; float for the accuracy-cost study).
+template <class Model, class Observer = no_observer, class T = double>
 cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lattice::specimen& s,
                                        Observer&& obs = Observer{}) {
   namespace lt = dbm::lattice;
@@ -222,7 +223,7 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
   const auto start = std::chrono::steady_clock::now();
   lt::material m{o.E_mu, o.nu_mu, dbm::make_damage_parameters(o.G_f, o.eps_e, o.alpha)};
   m.snap_back = lt::snap_back_policy::raise_energy;
-  lt::integrator<double, Model> lat(s, m, o.dt_ratio);
+  lt::integrator<T, Model> lat(s, m, o.dt_ratio);
   if constexpr (Model::damping) lat.set_damping(o.damping);
   else if (o.damping > 0) throw parameter_error("damping", o.damping, "0 (the model has no effect::damping)");
   if (o.checkpoint_every > 0) lat.set_checkpoint(o.checkpoint_path, o.checkpoint_every);
