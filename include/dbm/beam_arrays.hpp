@@ -223,21 +223,22 @@ void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T
           *__restrict radius = b.radius.data(), *__restrict K_cl = b.K_closure.data();
 
   // Blocks of W beams: first their element states are copied into contiguous
-  // lanes (a scalar loop: indexed loads do not vectorise well), then the
-  // block is computed by one loop without branches, which vectorises.
+  // lanes, then the block is computed by one loop without branches, which
+  // vectorises.
   constexpr std::size_t W = 64;
   for (std::size_t k0 = begin; k0 < end; k0 += W) {
     const std::size_t w = end - k0 < W ? end - k0 : W;
     alignas(64) T g[11][W];  // x2 - x1 (3 rows), then qw, qx, qy, qz of end 1 and of end 2
-    // Indexed loads (gathers where the instruction set has them).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC ivdep
-#endif
+    // A scalar loop: the compiler's gather instructions (AVX-512) were not
+    // faster here (45 against 42 ns per beam in one A/B pair of runs).
     for (std::size_t l = 0; l < w; ++l) {
-      const int p1 = 3 * bi[k0 + l], p2 = 3 * bj[k0 + l], o1 = 4 * bi[k0 + l], o2 = 4 * bj[k0 + l];
-      g[0][l] = X[p2] - X[p1], g[1][l] = X[p2 + 1] - X[p1 + 1], g[2][l] = X[p2 + 2] - X[p1 + 2];
-      g[3][l] = Q[o1 + 3], g[4][l] = Q[o1], g[5][l] = Q[o1 + 1], g[6][l] = Q[o1 + 2];
-      g[7][l] = Q[o2 + 3], g[8][l] = Q[o2], g[9][l] = Q[o2 + 1], g[10][l] = Q[o2 + 2];
+      const T* x1 = X + 3 * std::size_t(bi[k0 + l]);
+      const T* x2 = X + 3 * std::size_t(bj[k0 + l]);
+      const T* q1 = Q + 4 * std::size_t(bi[k0 + l]);
+      const T* q2 = Q + 4 * std::size_t(bj[k0 + l]);
+      g[0][l] = x2[0] - x1[0], g[1][l] = x2[1] - x1[1], g[2][l] = x2[2] - x1[2];
+      g[3][l] = q1[3], g[4][l] = q1[0], g[5][l] = q1[1], g[6][l] = q1[2];
+      g[7][l] = q2[3], g[8][l] = q2[0], g[9][l] = q2[1], g[10][l] = q2[2];
     }
     // Iterations are independent (each writes only its beam's entries); the
     // compilers cannot prove it through the many arrays.
