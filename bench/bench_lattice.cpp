@@ -70,6 +70,7 @@ void counters(benchmark::State& state, const Lat& lat) {
   state.counters["beams"] = double(lat.beam_count());
   state.counters["elements"] = double(lat.element_count());
   state.counters["bytes_per_beam"] = double(Lat::bytes_per_beam());
+  state.counters["step_bytes_per_beam"] = double(Lat::step_bytes_per_beam());
   state.counters["bytes_per_element"] = double(Lat::bytes_per_element());
 }
 

@@ -222,41 +222,26 @@ void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T
           *__restrict G_I = b.G_f_I.data(), *__restrict G_II = b.G_f_II.data(),
           *__restrict radius = b.radius.data(), *__restrict K_cl = b.K_closure.data();
 
-  // Blocks of W beams: first their element states are copied into contiguous
-  // lanes, then the block is computed by one loop without branches, which
-  // vectorises.
-  constexpr std::size_t W = 64;
-  for (std::size_t k0 = begin; k0 < end; k0 += W) {
-    const std::size_t w = end - k0 < W ? end - k0 : W;
-    alignas(64) T g[11][W];  // x2 - x1 (3 rows), then qw, qx, qy, qz of end 1 and of end 2
-    // A scalar loop: the compiler's gather instructions (AVX-512) were not
-    // faster here (45 against 42 ns per beam in one A/B pair of runs).
-    for (std::size_t l = 0; l < w; ++l) {
-      const T* x1 = X + 3 * std::size_t(bi[k0 + l]);
-      const T* x2 = X + 3 * std::size_t(bj[k0 + l]);
-      const T* q1 = Q + 4 * std::size_t(bi[k0 + l]);
-      const T* q2 = Q + 4 * std::size_t(bj[k0 + l]);
-      g[0][l] = x2[0] - x1[0], g[1][l] = x2[1] - x1[1], g[2][l] = x2[2] - x1[2];
-      g[3][l] = q1[3], g[4][l] = q1[0], g[5][l] = q1[1], g[6][l] = q1[2];
-      g[7][l] = q2[3], g[8][l] = q2[0], g[9][l] = q2[1], g[10][l] = q2[2];
-    }
-    // Iterations are independent (each writes only its beam's entries); the
-    // compilers cannot prove it through the many arrays.
+  // One loop without branches, which vectorises; the element states are read
+  // by index (gather instructions where the instruction set has them: this
+  // measured faster than copying them into contiguous lanes first, 27-30
+  // against 36-40 ns per beam).  Iterations are independent (each writes only
+  // its beam's entries); the compilers cannot prove it through the many arrays.
 #if defined(__clang__)
 #pragma clang loop vectorize(assume_safety)
 #elif defined(__GNUC__)
 #pragma GCC ivdep
 #endif
-  for (std::size_t l = 0; l < w; ++l) {
-    const std::size_t k = k0 + l;
+  for (std::size_t k = begin; k < end; ++k) {
+    const int p1 = 3 * bi[k], p2 = 3 * bj[k], o1 = 4 * bi[k], o2 = 4 * bj[k];
     // ---- deformation (beam.hpp, deformation()) ----
-    T ex[3] = {g[0][l], g[1][l], g[2][l]};
+    T ex[3] = {X[p2] - X[p1], X[p2 + 1] - X[p1 + 1], X[p2 + 2] - X[p1 + 2]};
     const T L = sqrt(ex[0] * ex[0] + ex[1] * ex[1] + ex[2] * ex[2]);
     const T inv_L = T(1) / L;
     for (int c = 0; c < 3; ++c) ex[c] *= inv_L;
     T a1[3], u1[3], a2[3], u2[3];
-    detail::frame_axes(g[3][l], g[4][l], g[5][l], g[6][l], r1w[k], r1x[k], r1y[k], r1z[k], a1, u1);
-    detail::frame_axes(g[7][l], g[8][l], g[9][l], g[10][l], r2w[k], r2x[k], r2y[k], r2z[k], a2, u2);
+    detail::frame_axes(Q[o1 + 3], Q[o1], Q[o1 + 1], Q[o1 + 2], r1w[k], r1x[k], r1y[k], r1z[k], a1, u1);
+    detail::frame_axes(Q[o2 + 3], Q[o2], Q[o2 + 1], Q[o2 + 2], r2w[k], r2x[k], r2y[k], r2z[k], a2, u2);
     T v1[3], v2[3];
     detail::transport_select(a1, u1, ex, v1);
     detail::transport_select(a2, u2, ex, v2);
@@ -353,7 +338,6 @@ void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T
     m2x[k] = -Mx * ex[0] - c2 * ey[0] - d2 * ez[0];
     m2y[k] = -Mx * ex[1] - c2 * ey[1] - d2 * ez[1];
     m2z[k] = -Mx * ex[2] - c2 * ey[2] - d2 * ez[2];
-  }
   }
 }
 

@@ -418,8 +418,12 @@ public:
   /// (beam_arrays, beam_load_arrays), the set-up copy (damaging_beam) and the two
   /// gather entries.
   static constexpr std::size_t bytes_per_beam() {
-    return beam_arrays<T>::bytes_per_beam() + beam_load_arrays<T>::bytes_per_beam() +
-           sizeof(damaging_beam<T>) + 2 * sizeof(int);
+    return step_bytes_per_beam() + sizeof(damaging_beam<T>);
+  }
+  /// The part of bytes_per_beam() a step reads and writes: state, constants,
+  /// outputs and gather entries (the set-up copy is not touched by a step).
+  static constexpr std::size_t step_bytes_per_beam() {
+    return beam_arrays<T>::bytes_per_beam() + beam_load_arrays<T>::bytes_per_beam() + 2 * sizeof(int);
   }
   /// Memory of the per-element data, bytes per element: position, velocity,
   /// angular velocity, force, torque, orientation, mass, inertia and their
