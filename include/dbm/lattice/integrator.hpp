@@ -1,16 +1,18 @@
 // dbm — the reference lattice integrator (DESIGN.md section 9; paper 2.1).
 //
 // Velocity Verlet for translation and rotation of spherical-inertia elements
-// bonded by damaging beams (update_beam), with element groups under imposed
+// bonded by damaging beams (update_beams over arrays, beam_arrays.hpp), with element groups under imposed
 // velocities, reactions, energies, optional local numerical damping and a 2D
 // (planar) scene.  Correct first: every example and benchmark of dbm runs on it,
-// but a DEM code embedding dbm keeps its own integrator and calls update_beam.
+// but a DEM code embedding dbm keeps its own integrator and calls update_beam
+// (one beam) or update_beams (arrays of beams).
 //
 // One step (time t -> t + dt):
 //   1. kick:  v += dt/2 F/m,  w += dt/2 T/I                (forces of time t)
 //   2. imposed velocities v(t + dt/2) overwrite the prescribed degrees of freedom
 //   3. drift: x += dt v,  q = exp(dt w / 2) q, renormalised  (exact exponential)
-//   4. forces: every beam (parallel over beams, each writes its own slot), then
+//   4. forces: every beam (update_beams over blocks of 512, parallel over blocks,
+//      vectorised within one; each beam writes its own entries), then
 //      per element the sum over its beam ends in a fixed order (parallel over
 //      elements): bit-identical for any number of threads, no atomics
 //   5. kick with the new forces; prescribed degrees of freedom again imposed
