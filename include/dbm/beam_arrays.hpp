@@ -16,8 +16,10 @@
 //    (tests/unit/test_beam_arrays.cpp);
 //  - damage, broken flag and dissipated energies live in the arrays
 //    (broken as 0 or 1 in T, so that it is selected like the rest).
-// Vectorisation needs sqrt without errno: compile with -fno-math-errno (GCC,
-// Clang), else the compiler keeps a scalar call per sqrt (docs/performance.md).
+// Vectorisation needs -fno-math-errno (else sqrt keeps a scalar errno branch)
+// and -fno-trapping-math (else GCC 12 does not if-convert the loop's selects and
+// comparisons), plus a vector instruction set; without them the loop runs
+// scalar (docs/performance.md).
 #pragma once
 
 #include <dbm/beam_update.hpp>
@@ -116,8 +118,8 @@ namespace detail {
 /// Tilt of the unit end axis (ax, ay, az) from e_x in the frame (ex, ey, ez):
 /// detail::tilt() with its three cases as selects.
 template <class T>
-DBM_INLINE void tilt_select(T ax, T ay, T az, const T* ex, const T* ey, const T* ez, T& theta_y,
-                        T& theta_z, T& slope_y, T& slope_z) {
+DBM_INLINE void tilt_select(T ax, T ay, T az, const T* ex, const T* ey, const T* ez,
+                            T& theta_y, T& theta_z, T& slope_y, T& slope_z) {
   const T c = ax * ex[0] + ay * ex[1] + az * ex[2];
   const T y = ax * ey[0] + ay * ey[1] + az * ey[2];
   const T z = ax * ez[0] + ay * ez[1] + az * ez[2];

@@ -3,9 +3,9 @@
 // Velocity Verlet for translation and rotation of spherical-inertia elements
 // bonded by damaging beams (update_beams over arrays, beam_arrays.hpp), with
 // element groups under imposed velocities, reactions, energies, optional local
-// numerical damping and a 2D (planar) scene.  Correct first: every example and benchmark of dbm runs on it,
-// but a DEM code embedding dbm keeps its own integrator and calls update_beam
-// (one beam) or update_beams (arrays of beams).
+// numerical damping and a 2D (planar) scene.  Correct first: every example and
+// benchmark of dbm runs on it, but a DEM code embedding dbm keeps its own
+// integrator and calls update_beam (one beam) or update_beams (arrays of beams).
 //
 // One step (time t -> t + dt):
 //   1. kick:  v += dt/2 F/m,  w += dt/2 T/I                (forces of time t)
