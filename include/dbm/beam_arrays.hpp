@@ -41,6 +41,7 @@ struct beam_arrays {
   std::vector<T> K_I, K_shear, K_bending, K_torsion, delta_e_I, delta_e_II, G_f_I, G_f_II, radius;
   std::vector<T> K_closure;  ///< E0 A_voronoi / L0: K_closure of eq 14 is D times this
   std::vector<T> one_minus_D, broken, dissipated_I, dissipated_II;  ///< state (broken: 0 or 1)
+  std::vector<T> damage_factor;  ///< F_D (paper section 4); read only with effect::damage_factor
 
   std::size_t size() const { return i.size(); }
 
@@ -71,6 +72,7 @@ struct beam_arrays {
     broken.push_back(b.damage.broken ? T(1) : T(0));
     dissipated_I.push_back(b.dissipated_I);
     dissipated_II.push_back(b.dissipated_II);
+    damage_factor.push_back(b.damage_factor);
   }
 
   /// Copies beam k's state (damage, dissipated energies) into b.
@@ -88,8 +90,9 @@ struct beam_arrays {
     dissipated_II[k] = b.dissipated_II;
   }
 
-  /// Bytes per beam of these arrays.
-  static constexpr std::size_t bytes_per_beam() { return 2 * sizeof(int) + 26 * sizeof(T); }
+  /// Bytes per beam of these arrays (memory; a step without
+  /// effect::damage_factor does not touch damage_factor, one T of them).
+  static constexpr std::size_t bytes_per_beam() { return 2 * sizeof(int) + 27 * sizeof(T); }
 
 private:
   std::vector<std::vector<T>*> fields() {
@@ -97,7 +100,7 @@ private:
             &r2y,       &r2z,       &L0,        &EA_L0,       &EI2_L0,       &GJ_L0,
             &K_I,       &K_shear,   &K_bending, &K_torsion,   &delta_e_I,    &delta_e_II,
             &G_f_I,     &G_f_II,    &radius,    &K_closure,   &one_minus_D,  &broken,
-            &dissipated_I, &dissipated_II};
+            &dissipated_I, &dissipated_II, &damage_factor};
   }
 };
 
@@ -223,6 +226,7 @@ void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T
   const T *__restrict de_I = b.delta_e_I.data(), *__restrict de_II = b.delta_e_II.data(),
           *__restrict G_I = b.G_f_I.data(), *__restrict G_II = b.G_f_II.data(),
           *__restrict radius = b.radius.data(), *__restrict K_cl = b.K_closure.data();
+  const T* __restrict F_D = b.damage_factor.data();
 
   // One loop without branches, which vectorises; the element states are read
   // by index (gather instructions where the instruction set has them: this
@@ -302,9 +306,20 @@ void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T
       const T excess_raw = m.opening - m.elastic_limit;
       const T excess = excess_raw > T(0) ? excess_raw : T(0);
       const bool was_broken = broken_a[k] != T(0);
-      const bool now_broken = was_broken | (excess >= lambda * detail::ln_100<T>());
+      const bool cut = excess >= lambda * detail::ln_100<T>();
       const T open = m.opening > m.elastic_limit ? m.opening : m.elastic_limit;
-      const T fraction = m.elastic_limit / open * detail::branch_free_exp(T(-excess / lambda));
+      const T law = m.elastic_limit / open * detail::branch_free_exp(T(-excess / lambda));
+      bool now_broken;
+      T fraction;
+      if constexpr (Model::damage_factor) {
+        // update_damage(previous, m, F): D = F D_law; breaks only with F = 1.
+        const T F = F_D[k], cut_law = cut ? T(0) : law;
+        now_broken = was_broken | (cut & (F >= T(1)));
+        fraction = (T(1) - F) + F * cut_law;
+      } else {
+        now_broken = was_broken | cut;
+        fraction = law;
+      }
       const T omd_before = omd_a[k];
       const T omd = now_broken ? T(0) : (fraction < omd_before ? fraction : omd_before);
       omd_a[k] = omd;
@@ -320,7 +335,22 @@ void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T
       // ---- degraded forces (eq 1) and closure (eq 13-14) ----
       s_N = omd;
       s_t = omd;
-      if constexpr (Model::closure) {
+      if constexpr (Model::smooth_closure) {
+        // closure(): the Voronoi-face spring, and the transverse restore engaged
+        // over the closing depth closure_depth_factor delta_e_I with its axial
+        // reaction (conservative).
+        const T depth = L0a[k] - L;
+        const bool compressed = depth > T(0);
+        const T D = T(1) - omd;
+        const T inv_dc = T(1) / (T(closure_depth_factor) * de_I[k]);
+        const T g_raw = depth * inv_dc;
+        const T g = compressed ? (g_raw < T(1) ? g_raw : T(1)) : T(0);
+        const bool ramp = compressed & (g_raw < T(1)) & !now_broken;
+        const T pushed = D * K_cl[k] * elongation, engage = D * transverse * inv_dc;
+        N_add = (compressed ? pushed : T(0)) - (ramp ? engage : T(0));
+        s_t = omd + (now_broken ? T(0) : D * g);
+      } else if constexpr (Model::closure) {
+        // closure() with the paper's switch: the restore D as soon as L < L0.
         const bool compressed = L < L0a[k];
         const T D = T(1) - omd;
         const T pushed = D * K_cl[k] * elongation;

@@ -47,7 +47,15 @@ inline constexpr unsigned all = damage | mode_II | torsion | closure;
 // Scene effects, used by an integrator (dbm::lattice), ignored by update_beam:
 inline constexpr unsigned damping = 1u << 4;  ///< local numerical damping of the element motion
 inline constexpr unsigned planar = 1u << 5;   ///< 2D scene: out-of-plane motion locked
-inline constexpr unsigned known = all | damping | planar;
+/// Per-beam corrective factor F_D in [0, 1] on the damage (paper section 4,
+/// Fig. 23): D = F_D D_law.  Not part of `all` (the paper's model of section 2).
+inline constexpr unsigned damage_factor = 1u << 6;
+/// Closure whose transverse restore engages over a closing depth, from an
+/// energy (closure.hpp, closure_depth_factor), instead of the paper's switch at
+/// L = L0.  Not part of `all`: an extension, for scenes where the switch pumps
+/// energy (docs/model.md, "Closure").
+inline constexpr unsigned smooth_closure = 1u << 7;
+inline constexpr unsigned known = all | damping | planar | damage_factor | smooth_closure;
 }  // namespace effect
 
 /// Compile-time model: which effects, and which curvilinear rule.  Mode II*,
@@ -60,6 +68,10 @@ struct model {
   static constexpr bool mode_II = damage && (Effects & effect::mode_II) != 0;
   static constexpr bool torsion = damage && (Effects & effect::torsion) != 0;
   static constexpr bool closure = damage && (Effects & effect::closure) != 0;
+  static constexpr bool damage_factor = damage && (Effects & effect::damage_factor) != 0;
+  static constexpr bool smooth_closure = closure && (Effects & effect::smooth_closure) != 0;
+  /// Closing depth of the transverse restore, in units of delta_e,I (0: the switch).
+  static constexpr double closure_depth = smooth_closure ? closure_depth_factor : 0.0;
   static constexpr bool damping = (Effects & effect::damping) != 0;
   static constexpr bool planar = (Effects & effect::planar) != 0;
   using curvilinear_rule = CurvilinearRule;
@@ -74,6 +86,10 @@ struct damaging_beam {
   damage_state<T> damage;             ///< 1 - D and the broken flag
   T dissipated_I{0};                  ///< energy dissipated in mode I* so far (energy unit)
   T dissipated_II{0};                 ///< energy dissipated in mode II* so far
+  /// F_D in [0, 1] (paper section 4): D = F_D D_law; read only with
+  /// effect::damage_factor.  0 keeps the beam elastic (the loaded edges of
+  /// the Carpiuc plates), 1 is the plain law.
+  T damage_factor{1};
 };
 
 /// Set up a beam between elements i and j at their current states (rest
@@ -157,7 +173,10 @@ beam_update_result<T> update_beam(damaging_beam<T>& beam, const element_state<T>
     // Damage (eq 2-4), and the energy it dissipates: dD times the undamaged
     // stored energy, split into its axial (I*) and transverse (II*) parts.
     const T omd_before = beam.damage.one_minus_D;
-    beam.damage = update_damage(beam.damage, r.mixed);
+    if constexpr (Model::damage_factor)
+      beam.damage = update_damage(beam.damage, r.mixed, beam.damage_factor);
+    else
+      beam.damage = update_damage(beam.damage, r.mixed);
     const T dD = omd_before - beam.damage.one_minus_D;
     r.undamaged_energy = elastic_energy_split(p, d);
     beam.dissipated_I += dD * r.undamaged_energy.axial;
@@ -167,7 +186,10 @@ beam_update_result<T> update_beam(damaging_beam<T>& beam, const element_state<T>
     const T omd = beam.damage.one_minus_D;
     beam_local_forces<T> f = scaled(f0, omd);
     if constexpr (Model::closure) {
-      const closure_response<T> c = closure(beam.damage, p.E0, beam.A_voronoi, p.L0, d.L);
+      const closure_response<T> c =
+          closure(beam.damage, p.E0, beam.A_voronoi, p.L0, d.L,
+                  T(Model::closure_depth * beam.modes.delta_e_I),
+                  T(r.undamaged_energy.bending + r.undamaged_energy.torsion));
       const T restore = c.transverse_factor;
       f = scaled(f0, omd + restore);
       f.N = omd * f0.N + c.normal_force;
@@ -192,7 +214,8 @@ T stored_energy(const damaging_beam<T>& beam, const element_state<T>& e1,
     if (L < p.L0) {
       const T K = closure_stiffness(beam.damage.damage(), p.E0, beam.A_voronoi, p.L0);
       closure_spring = T(0.5) * K * (L - p.L0) * (L - p.L0);
-      restore = closure(beam.damage, p.E0, beam.A_voronoi, p.L0, L).transverse_factor;
+      restore = closure(beam.damage, p.E0, beam.A_voronoi, p.L0, L,
+                        T(Model::closure_depth * beam.modes.delta_e_I)).transverse_factor;
     }
   }
   if (beam.damage.broken) return closure_spring;

@@ -7,7 +7,8 @@
 // pushes the elements apart, transmitted over the whole Voronoi face A_voronoi
 // rather than the beam section.  While the beam still exists the closure also
 // gives back D times its undamaged transverse response (eq 13), so the
-// compressed beam carries its undamaged bending and torsion moments.  The paper
+// compressed beam carries its undamaged bending and torsion moments (engaged
+// over a closing depth, see closure() below).  The paper
 // names the moments; the shear forces that go with the bending moments are
 // restored by the same factor, since without them the moments on the two
 // elements would not balance.  A broken beam (D = 1) stays a frictionless
@@ -33,15 +34,50 @@ T closure_stiffness(const T& D, const T& E0, const T& A_voronoi, const T& L0) {
   return D * E0 * A_voronoi / L0;
 }
 
+/// The closing depth of effect::smooth_closure, in units of the beam's
+/// delta_e,I (closure()); the default model keeps the paper's switch.
+/// Why 10: the restore's axial reaction D U_t / delta_c couples the beam's
+/// rotations to its length with a stiffness ~ D M / delta_c that grows with the
+/// moment; with delta_c = delta_e,I it outgrew the time step's bound once
+/// fragments rotated (the single-notch plate of paper 4 at 1500 elements blew
+/// up at dt = 0.1 dt_crit, not at 0.03); 5 was marginal (late bursts of
+/// damage), 10 and 20 ran clean.  1e-3 to 2e-3 in strain for the paper's
+/// eps_e,I: a closed crack takes back its moments over a shortening of that
+/// order, well below the compressive peak strain.
+inline constexpr double closure_depth_factor = 10;
+
 /// Closure of a beam of rest length L0 and current chord L (eq 13-14).
+///
+/// The transverse restore engages over a closing depth delta_c: its factor is
+/// D g with g = min((L0 - L) / delta_c, 1) for L < L0 (0 otherwise), and while
+/// 0 < L0 - L < delta_c the closing costs the energy D g U_t, U_t the beam's
+/// undamaged transverse (bending + torsion) energy, whose derivative is the
+/// axial push -D U_t / delta_c added to normal_force.  Why: the printed switch
+/// (restore D as soon as L < L0, delta_c = 0 here) makes the loads jump when L
+/// crosses L0 at fixed rotations; the work over a closed path in (L, rotation)
+/// is then not zero, and a vibrating lattice picks up energy cycle after cycle
+/// (measured: the 2D notched plates of paper 4 blew up, kinetic energy 80 times
+/// the work supplied).  With the ramp and its axial term the closure derives from
+/// the energy D (K_closure0 (L - L0)^2 / 2 + g U_t) at fixed D.  The kernels
+/// use delta_c = closure_depth_factor delta_e,I with effect::smooth_closure
+/// (delta_e,I = eps_e,I L0, the elongation scale of the beam's elastic limit),
+/// else 0.  Not the default: the push -D U_t / delta_c wedges the fragments of
+/// a crack apart (the 300-element cylinder in tension kept 0.47 MPa of residual
+/// stress with it and no longer failed completely).
 template <class T>
 closure_response<T> closure(const damage_state<T>& d, const T& E0, const T& A_voronoi,
-                            const T& L0, const T& L) {
+                            const T& L0, const T& L, const T& delta_c = T(0),
+                            const T& transverse_energy = T(0)) {
   closure_response<T> c;
-  const bool compressed = L < L0;
+  const T depth = L0 - L;
+  const bool compressed = depth > T(0);
   const T D = d.damage();
   c.normal_force = compressed ? T(closure_stiffness(D, E0, A_voronoi, L0) * (L - L0)) : T(0);
-  c.transverse_factor = compressed && !d.broken ? D : T(0);
+  if (compressed && !d.broken) {
+    const bool ramp = delta_c > T(0) && depth < delta_c;
+    c.transverse_factor = ramp ? T(D * (depth / delta_c)) : D;
+    if (ramp) c.normal_force -= D * transverse_energy / delta_c;
+  }
   return c;
 }
 

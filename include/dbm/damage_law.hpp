@@ -86,4 +86,26 @@ damage_state<T> update_damage(const damage_state<T>& previous, const mixed_mode_
   return next;
 }
 
+/// The same step with a corrective factor F in [0, 1] on the damage (paper
+/// section 4): D = F D_law, so 1 - D = 1 - F + F (1 - D_law).  The beam breaks
+/// at the cut-off only when F = 1; with F < 1 it keeps 1 - F of its stiffness
+/// for ever (F = 0: an elastic beam).  F = 1 gives update_damage() above.
+template <class T>
+damage_state<T> update_damage(const damage_state<T>& previous, const mixed_mode_state<T>& m,
+                              const T& F) {
+  using std::max;
+  using std::min;
+  DBM_ASSERT(F >= T(0) && F <= T(1));
+  const T lambda = softening_length(m);
+  DBM_ASSERT(!(lambda <= T(0)));
+  const T excess = max(T(m.opening - m.elastic_limit), T(0));
+  const bool cut = excess >= lambda * detail::ln_100<T>();
+  damage_state<T> next;
+  next.broken = previous.broken || (cut && F >= T(1));
+  // At the cut-off the law's 1 - D_law is 0 (eq 4), whatever F.
+  const T law = cut ? T(0) : detail::exponential_fraction(m, lambda, excess);
+  next.one_minus_D = next.broken ? T(0) : T(min(previous.one_minus_D, T((T(1) - F) + F * law)));
+  return next;
+}
+
 }  // namespace dbm

@@ -142,6 +142,12 @@ void compare_all() {
   compare<T, dbm::model<fx::damage | fx::closure>>(h, limit);
   compare<T, dbm::model<>>(h, limit);
   compare<T, dbm::model<fx::all, dbm::curvilinear::gauss_legendre<5>>>(h, limit);
+  // Corrective factors F_D (paper section 4): elastic, half and plain beams.
+  history<T> hf = h;
+  for (std::size_t k = 0; k < hf.beams.size(); ++k)
+    hf.beams[k].damage_factor = k % 4 == 0 ? T(0) : (k % 4 == 1 ? T(0.5) : T(1));
+  compare<T, dbm::model<fx::all | fx::damage_factor>>(hf, limit);
+  compare<T, dbm::model<fx::all | fx::smooth_closure>>(h, limit);
 }
 
 }  // namespace

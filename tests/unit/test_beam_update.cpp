@@ -164,6 +164,16 @@ TEST_CASE_TEMPLATE("closure restores the compressive stiffness of a damaged beam
   // Moments: undamaged with closure, degraded without.
   DBM_CHECK_CLOSE(rw.loads.moment_2.norm(), r0.loads.moment_2.norm(), 1e3 * eps, 0);
   DBM_CHECK_CLOSE(rn.loads.moment_2.norm(), (T(1) - D) * r0.loads.moment_2.norm(), 1e3 * eps, 0);
+  // With effect::smooth_closure, within the closing depth the restore is
+  // partial: g = depth / delta_c.
+  {
+    fixture<T> half = damaged(), ref = fixture<T>{};
+    const T ch = T(-0.25 * dbm::closure_depth_factor) * half.beam.modes.delta_e_I;
+    using smooth = dbm::model<dbm::effect::all | dbm::effect::smooth_closure>;
+    const auto rh = dbm::update_beam<smooth>(half.beam, half.e1, half.moved(ch, T(1e-4), T(1e-4)));
+    const auto rr = dbm::update_beam<smooth>(ref.beam, ref.e1, ref.moved(ch, T(1e-4), T(1e-4)));
+    DBM_CHECK_CLOSE(rh.loads.moment_2.norm(), ((T(1) - D) + T(0.25) * D) * rr.loads.moment_2.norm(), 1e4 * eps, 0);
+  }
   // In tension closure does nothing.
   fixture<T> t1 = damaged(), t2 = damaged();
   const auto a1 = dbm::update_beam<dbm::model<>>(t1.beam, t1.e1, t1.moved(T(1e-7)));

@@ -131,6 +131,36 @@ TEST_CASE_TEMPLATE("initiation, irreversibility and cut-off", T, float, double) 
   CHECK(s.damage() == T(1));
 }
 
+TEST_CASE_TEMPLATE("corrective factor F_D: D = F_D D_law, rupture only with F_D = 1", T, float, double) {
+  const auto c = concrete_beam<T>();
+  const T K_II = c.K_bending;
+  const auto at = [&](T d) { return along(c, K_II, 0.4, d); };
+  const T de = at(T(1)).elastic_limit;
+  const T du = dbm::ultimate_opening(at(T(1)));
+  const T path[] = {T(0.5) * de, T(1.5) * de, T(0.5) * (de + du), T(0.2) * de, T(0.9) * du,
+                    T(1.01) * du, T(3) * du, T(0)};
+  dbm::damage_state<T> plain, one, half, zero;
+  for (T d : path) {
+    const auto m = at(d);
+    plain = dbm::update_damage(plain, m);
+    one = dbm::update_damage(one, m, T(1));
+    half = dbm::update_damage(half, m, T(0.5));
+    zero = dbm::update_damage(zero, m, T(0));
+    // F = 1 is the plain law, bit for bit.
+    CHECK(one.one_minus_D == plain.one_minus_D);
+    CHECK(one.broken == plain.broken);
+    // F = 0: elastic for ever.
+    CHECK(zero.one_minus_D == T(1));
+    CHECK_FALSE(zero.broken);
+    // F = 1/2: half the plain damage (up to rounding), never broken.
+    CHECK_FALSE(half.broken);
+    DBM_CHECK_CLOSE(half.damage(), T(0.5) * plain.damage(), 4 * std::numeric_limits<T>::epsilon(),
+                    4 * std::numeric_limits<T>::epsilon());
+  }
+  CHECK(plain.broken);
+  CHECK(half.one_minus_D == T(0.5));  // the law's D reached 1 at the cut-off
+}
+
 TEST_CASE("snap-back: rejected with the smallest admissible energy, and the bound is tight") {
   const dbm::beam_section<double> s{3.6e-3, 1.08e-3, 189.5e9, 0.3, 9.5e-6};
   double bound = 0;

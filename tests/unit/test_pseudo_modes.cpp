@@ -7,6 +7,7 @@
 
 #include "support.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <random>
 
@@ -243,4 +244,42 @@ TEST_CASE_TEMPLATE("closure of eq 13-14: only in compression, normal force over 
   DBM_CHECK_CLOSE(cb.normal_force, s.E0 * s.A_voronoi * (L_c - s.L0) / s.L0, 8 * eps, 0);
   CHECK(cb.transverse_factor == T(0));
   CHECK(dbm::closure(b, s.E0, s.A_voronoi, s.L0, L_t).normal_force == T(0));
+}
+
+TEST_CASE_TEMPLATE("closure engages its transverse restore over the closing depth, from an energy", T,
+                   float, double) {
+  const auto s = section<T>();
+  const T eps = std::numeric_limits<T>::epsilon();
+  dbm::damage_state<T> d;
+  d.one_minus_D = T(0.25);
+  const T dc = T(1e-3) * s.L0, U_t = T(2e-3);
+  const T K0 = s.E0 * s.A_voronoi / s.L0;
+  // Half-way: half the restore, plus the push -D U_t / delta_c.
+  const T L_half = s.L0 - T(0.5) * dc;
+  const auto h = dbm::closure(d, s.E0, s.A_voronoi, s.L0, L_half, dc, U_t);
+  // (L0 - L) rounds to eps L0, i.e. eps L0 / delta_c of the ramp.
+  DBM_CHECK_CLOSE(h.transverse_factor, T(0.375), 8 * eps * (s.L0 / dc), 0);
+  DBM_CHECK_CLOSE(h.normal_force, T(0.75) * K0 * (L_half - s.L0) - T(0.75) * U_t / dc, 16 * eps, 0);
+  // Deeper than delta_c: the full restore D and the plain spring.
+  const T L_deep = s.L0 - T(2) * dc;
+  const auto f = dbm::closure(d, s.E0, s.A_voronoi, s.L0, L_deep, dc, U_t);
+  CHECK(f.transverse_factor == T(0.75));
+  DBM_CHECK_CLOSE(f.normal_force, T(0.75) * K0 * (L_deep - s.L0), 8 * eps, 0);
+  // Open: nothing.
+  const auto o = dbm::closure(d, s.E0, s.A_voronoi, s.L0, s.L0 * T(1.0001), dc, U_t);
+  CHECK(o.transverse_factor == T(0));
+  CHECK(o.normal_force == T(0));
+  // The normal force is minus the derivative of the closing energy
+  // D (K0 (L - L0)^2 / 2 + g(L) U_t) in L (central differences inside the ramp).
+  const double Dd = 0.75, K0d = double(K0), dcd = double(dc), L0d = double(s.L0), Ud = double(U_t);
+  auto energy = [&](double L) {
+    const double depth = L0d - L;
+    const double g = depth <= 0 ? 0.0 : std::min(depth / dcd, 1.0);
+    return Dd * (depth > 0 ? 0.5 * K0d * depth * depth : 0.0) + Dd * g * Ud;
+  };
+  const double L = double(s.L0) - 0.3 * dcd, hL = 1e-3 * dcd;
+  const double dE = (energy(L + hL) - energy(L - hL)) / (2 * hL);
+  const auto c = dbm::closure(d, s.E0, s.A_voronoi, s.L0, T(L), dc, U_t);
+  const double tol = std::is_same_v<T, float> ? 1e-3 : 1e-7;
+  DBM_CHECK_CLOSE(double(c.normal_force), dE, tol, 0);
 }

@@ -10,7 +10,8 @@
 // Macro tension test (along z): elements within one minimum distance of the
 // bottom face have u_z = 0, those near the top face u_z = delta; two bottom
 // elements also lose the in-plane rigid motions (x, y of one, y of another).
-// Lateral faces are free.  E_M = (top reaction / section area) / strain with
+// Lateral faces are free.  A planar specimen (a plate) has its out-of-plane
+// degrees of freedom held, as in its dynamic runs.  E_M = (top reaction / section area) / strain with
 // strain = delta / (distance between the two layers' mean heights);
 // nu_M = -(lateral strain) / strain, the lateral strain fitted (least squares of
 // u_x x + u_y y over x^2 + y^2) on the elements of the middle half of the height.
@@ -73,6 +74,16 @@ inline Eigen::Matrix<double, 12, 12> beam_stiffness(const damaging_beam<double>&
     K.col(c) = -(loads(c, 1) - loads(c, -1)) / (2 * h);
   }
   return K;
+}
+
+/// Whether s is a 2D scene: its `planar` member when it has one.
+template <class Specimen>
+auto is_planar(const Specimen& s, int) -> decltype(bool(s.planar)) {
+  return s.planar;
+}
+template <class Specimen>
+bool is_planar(const Specimen&, long) {
+  return false;
 }
 
 }  // namespace detail
@@ -142,7 +153,15 @@ elastic_response elastic_tension(const Specimen& s, double E_mu, double nu_mu, d
     if ((s.position[i].template head<2>() - c).norm() < (s.position[a].template head<2>() - c).norm()) a = i;
     if (s.position[i].x() > s.position[f].x()) f = i;
   }
-  fixed[6 * a] = fixed[6 * a + 1] = fixed[6 * f + 1] = 1;
+  if (detail::is_planar(s, 0)) {
+    // A 2D scene (plate in the y-z plane): no x motion, rotation about x only,
+    // as effect::planar in the dynamic runs; the in-plane rigid translation is
+    // y of one bottom element (the bottom's u_z already stops the rotation).
+    for (int i = 0; i < n; ++i) fixed[6 * i] = fixed[6 * i + 4] = fixed[6 * i + 5] = 1;
+    fixed[6 * a + 1] = 1;
+  } else {
+    fixed[6 * a] = fixed[6 * a + 1] = fixed[6 * f + 1] = 1;
+  }
 
   // Reduced system K_ff u_f = -K_fp u_p.
   std::vector<int> map(6 * n, -1);

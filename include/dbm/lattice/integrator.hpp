@@ -64,6 +64,18 @@ struct material {
   snap_back_policy snap_back = snap_back_policy::reject;
 };
 
+/// What may differ from the material for one beam (paper section 4: the
+/// weakened beams at a notch corner, the corrective factor F_D near the loaded
+/// edges).
+struct beam_damage {
+  damage_parameters<double> damage;  ///< G_f,I, eps_e,I, alpha of this beam
+  double factor = 1;                 ///< F_D in [0, 1]; != 1 needs effect::damage_factor
+};
+
+/// Per-beam parameters: called once per beam of the specimen, in its order, at
+/// set-up (beam index, the material's parameters) -> that beam's.
+using beam_damage_map = std::function<beam_damage(int beam, const beam_damage& material_default)>;
+
 /// Degrees of freedom of an element, world frame.
 enum class dof : int { x = 0, y = 1, z = 2, rx = 3, ry = 4, rz = 5 };
 
@@ -92,8 +104,11 @@ public:
   /// dbm::lattice::specimen).  dt = dt_ratio * dt_crit.  Throws parameter_error
   /// for an empty lattice, an element with no beam, dt_ratio outside (0, 1),
   /// bad masses or inertias, and any invalid beam (snap-back included).
+  /// per_beam, when given, sets each beam's damage parameters and F_D
+  /// (beam_damage_map); they are validated like the material's.
   template <class Specimen>
-  integrator(const Specimen& s, const material& m, double dt_ratio = 0.1) {
+  integrator(const Specimen& s, const material& m, double dt_ratio = 0.1,
+             const beam_damage_map& per_beam = {}) {
     const int n = static_cast<int>(s.position.size());
     if (n < 2) throw parameter_error("elements", n, ">= 2", "is too small a lattice");
     if (s.mass.size() != s.position.size() || s.inertia.size() != s.position.size())
@@ -124,22 +139,37 @@ public:
                                                T(m.damage.alpha));
     beams_.reserve(s.beams.size());
     std::vector<int> degree(n, 0);
+    const beam_damage material_default{m.damage, 1.0};
     for (const auto& b : s.beams) {
       if (b.i < 0 || b.j < 0 || b.i >= n || b.j >= n || b.i == b.j)
         throw parameter_error("beam element index", double(b.i == b.j ? b.i : std::max(b.i, b.j)),
                               "distinct indices in [0, " + std::to_string(n - 1) + "]");
       damage_parameters<T> p = params;
+      double factor = 1;
+      if (per_beam) {
+        const int k = beam_count();
+        const beam_damage own = per_beam(k, material_default);
+        const std::string who = "beam " + std::to_string(k) + " ";
+        if (!(own.factor >= 0.0 && own.factor <= 1.0))
+          throw parameter_error(who + "damage factor F_D", own.factor, "[0, 1]");
+        if (own.factor != 1.0 && !Model::damage_factor)
+          throw parameter_error(who + "damage factor F_D", own.factor,
+                                "1 (the model has no effect::damage_factor, which would ignore it)");
+        p = make_damage_parameters(T(own.damage.G_f_I), T(own.damage.eps_e_I), T(own.damage.alpha));
+        factor = own.factor;
+      }
       if (m.snap_back == snap_back_policy::raise_energy) {
         const beam_section<T> sec{T((s.position[b.j] - s.position[b.i]).norm()), T(b.radius),
                                   T(m.E0), T(m.nu), T(b.A_voronoi)};
-        const double G_min = minimum_fracture_energy(sec, params, m.shear_form);
-        if (!(m.damage.G_f_I > G_min)) {
+        const double G_min = minimum_fracture_energy(sec, p, m.shear_form);
+        if (!(double(p.G_f_I) > G_min)) {
           p.G_f_I = T(1.01 * G_min);
           ++raised_beams_;
         }
       }
       beams_.push_back(make_damaging_beam(b.i, b.j, state(b.i), state(b.j), T(m.E0), T(m.nu),
                                           T(b.radius), T(b.A_voronoi), p, m.shear_form));
+      beams_.back().damage_factor = T(factor);
       ++degree[b.i];
       ++degree[b.j];
     }
@@ -423,9 +453,11 @@ public:
     return step_bytes_per_beam() + sizeof(damaging_beam<T>);
   }
   /// The part of bytes_per_beam() a step reads and writes: state, constants,
-  /// outputs and gather entries (the set-up copy is not touched by a step).
+  /// outputs and gather entries (the set-up copy is not touched by a step, nor
+  /// the damage factors without effect::damage_factor).
   static constexpr std::size_t step_bytes_per_beam() {
-    return beam_arrays<T>::bytes_per_beam() + beam_load_arrays<T>::bytes_per_beam() + 2 * sizeof(int);
+    return beam_arrays<T>::bytes_per_beam() - (Model::damage_factor ? 0 : sizeof(T)) +
+           beam_load_arrays<T>::bytes_per_beam() + 2 * sizeof(int);
   }
   /// Memory of the per-element data, bytes per element: position, velocity,
   /// angular velocity, force, torque, orientation, mass, inertia and their
@@ -738,7 +770,7 @@ private:
     for (const auto& x : beams_) {
       put_value(b, x.bond.i), put_value(b, x.bond.j), put_value(b, x.bond.props.L0);
       put_value(b, x.bond.props.radius), put_value(b, x.bond.props.E0), put_value(b, x.A_voronoi);
-      put_value(b, x.modes.G_f_I);
+      put_value(b, x.modes.G_f_I), put_value(b, x.modes.delta_e_I), put_value(b, x.damage_factor);
     }
     return checksum(b.data(), b.size());
   }
