@@ -46,5 +46,11 @@ echo "== convergence with the element count (paper Fig. 10-11), quick sizes: 300
 build/examples/convergence --quick --out "$results/convergence"
 
 echo
+echo "== Carpiuc single-notch plate in 2D (paper 4), quick size: 1500 elements"
+build/examples/carpiuc --quick --notch single --out "$results/carpiuc"
+/usr/bin/python3 scripts/plot_carpiuc.py "$results/carpiuc/forces.png" "$results/carpiuc"
+/usr/bin/python3 scripts/plot_carpiuc.py --damage "$results/carpiuc/damage.png" "$results/carpiuc"
+
+echo
 echo "Results (CSV, summary.json, PNG, VTK) are in $(cd "$results" && pwd)/:"
 for d in "$results"/*/; do echo "  $d"; done
