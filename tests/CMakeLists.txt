@@ -22,6 +22,12 @@ foreach(src IN LISTS DBM_TEST_SOURCES)
   if(OpenMP_CXX_FOUND)
     target_link_libraries(${name} PRIVATE OpenMP::OpenMP_CXX)
   endif()
+  # The specimen tests run the example programs' code: built like them (the
+  # vectorised beam loop; 4x faster), while the kernel suites keep the plain
+  # flags a host code gets.
+  if(name MATCHES "^test_(cylinder_tests|carpiuc)$" AND TARGET dbm_fast)
+    target_link_libraries(${name} PRIVATE dbm_fast)
+  endif()
   add_test(NAME ${name} COMMAND ${name})
 endforeach()
 

@@ -31,17 +31,6 @@ namespace {
 
 namespace ex = dbm::examples;
 
-ex::carpiuc_result run(ex::notch_kind n, int elements, bool closure) {
-  ex::carpiuc_options o;
-  o.notch = n;
-  o.elements = elements;
-  o.samples = 400;
-  const auto plate = ex::build_carpiuc_plate(o);
-  const auto path = ex::builtin_path(n, o.eps_e * 0.2, o.duration);
-  return closure ? ex::run_carpiuc<ex::carpiuc_model>(o, plate, path)
-                 : ex::run_carpiuc<ex::carpiuc_model_without_closure>(o, plate, path);
-}
-
 std::string write_file(const std::string& name, const std::string& text) {
   const std::string p = "carpiuc_test_" + name + ".csv";
   std::ofstream(p) << text;
@@ -118,6 +107,19 @@ TEST_CASE("F_D on a beam needs effect::damage_factor, and lies in [0, 1]") {
 }
 
 #ifndef DBM_CARPIUC_TESTS_SANITIZED
+namespace {
+ex::carpiuc_result run(ex::notch_kind n, int elements, bool closure) {
+  ex::carpiuc_options o;
+  o.notch = n;
+  o.elements = elements;
+  o.samples = 400;
+  const auto plate = ex::build_carpiuc_plate(o);
+  const auto path = ex::builtin_path(n, o.eps_e * 0.2, o.duration);
+  return closure ? ex::run_carpiuc<ex::carpiuc_model>(o, plate, path)
+                 : ex::run_carpiuc<ex::carpiuc_model_without_closure>(o, plate, path);
+}
+}  // namespace
+
 TEST_CASE("single notch: initiation in the weakened zone, the shear reversal turns the band") {
   const auto r = run(ex::notch_kind::single, 1500, true);
   const double weak_radius = 2 * r.t_model / 0.5;  // two spacings (thickness factor 0.5)
