@@ -83,4 +83,15 @@ log "convergence 300, 600, 1700 elements x 3 seeds"
 log "convergence 5700 elements, seed 1"
 "$bin/convergence" --sizes 5700 --seeds 1 --speed 0.1 --out "$out/convergence_5700" || true
 
+# 8. The paper's speed, 1.6 mm/s (tension; docs/verification.md, "At the paper's speed"):
+#    600 elements x 5 seeds, 1700 x 1, 5700 x 1 (about 25 minutes more).
+for s in 1 2 3 4 5; do
+  log "tension 600 elements at 1.6 mm/s, seed $s"
+  "$bin/cylinder_tension" --elements 600 --speed 0.0016 --seed "$s" --out "$out/paper_speed/n600_s$s" || true
+done
+for n in 1700 5700; do
+  log "tension $n elements at 1.6 mm/s, seed 1"
+  "$bin/cylinder_tension" --elements "$n" --speed 0.0016 --seed 1 --out "$out/paper_speed/n${n}_s1" || true
+done
+
 /usr/bin/python3 scripts/plot_verification.py "$out" docs/img
