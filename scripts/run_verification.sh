@@ -84,8 +84,7 @@ log "convergence 5700 elements, seed 1"
 "$bin/convergence" --sizes 5700 --seeds 1 --speed 0.1 --out "$out/convergence_5700" || true
 
 # 8. The paper's speed, 1.6 mm/s (tension; docs/verification.md, "At the paper's speed"):
-#    600 elements x 5 seeds, 1700 x 1, 5700 x 1 (about an hour more; the 5700 run is not yet
-#    in the doc).
+#    600 elements x 5 seeds, 1700 x 1, 5700 x 1 (about 40 minutes more on one thread).
 for s in 1 2 3 4 5; do
   log "tension 600 elements at 1.6 mm/s, seed $s"
   "$bin/cylinder_tension" --elements 600 --speed 0.0016 --seed "$s" --out "$out/paper_speed/n600_s$s" || true
