@@ -68,13 +68,6 @@ private:
   std::unique_ptr<dbm::lattice::csv_writer> csv_;
 };
 
-void write_path(const std::string& file, const ex::loading_path& p) {
-  dbm::lattice::csv_writer c(file, {"time_s", "bottom_uy_m", "bottom_uz_m", "bottom_rx_rad", "top_uy_m",
-                                    "top_uz_m", "top_rx_rad"});
-  for (std::size_t k = 0; k < p.time.size(); ++k)
-    c.row({p.time[k], p.bottom[k].uy, p.bottom[k].uz, p.bottom[k].rx, p.top[k].uy, p.top[k].uz, p.top[k].rx});
-}
-
 template <class Model>
 int run(const ex::common_options& opt, ex::carpiuc_options o, const ex::loading_path& path, bool closure) {
   ex::summary sum;
@@ -83,7 +76,7 @@ int run(const ex::common_options& opt, ex::carpiuc_options o, const ex::loading_
   std::printf("%s-notch plate 200 x 200 mm: %d elements, %d beams (model thickness %.3g mm)\n",
               ex::to_string(o.notch), plate.s.element_count(), plate.s.beam_count(), 1e3 * plate.t_model);
   std::filesystem::create_directories(opt.out);
-  write_path(opt.out + "/loading.csv", path);
+  ex::write_loading_csv(opt.out + "/loading.csv", path);
   carpiuc_files files(opt.out);
   const auto r = ex::run_carpiuc<Model>(o, plate, path, files);
   files.flush();

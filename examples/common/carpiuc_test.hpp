@@ -133,6 +133,10 @@ struct loading_path {
   }
 };
 
+/// The columns of a loading-path CSV file (read_loading_csv, write_loading_csv).
+inline const std::vector<std::string> loading_csv_columns{
+    "time_s", "bottom_uy_m", "bottom_uz_m", "bottom_rx_rad", "top_uy_m", "top_uz_m", "top_rx_rad"};
+
 /// Reads a loading path from CSV: a header line naming the seven columns
 ///   time_s, bottom_uy_m, bottom_uz_m, bottom_rx_rad, top_uy_m, top_uz_m, top_rx_rad
 /// (in any order; other columns are ignored), then one row per instant.
@@ -146,8 +150,7 @@ inline loading_path read_loading_csv(const std::string& path, double time_scale 
     throw std::invalid_argument("loading path: time scale must be > 0");
   std::ifstream f(path);
   if (!f) throw std::runtime_error("loading path: cannot open '" + path + "'");
-  const char* names[7] = {"time_s", "bottom_uy_m", "bottom_uz_m", "bottom_rx_rad",
-                          "top_uy_m", "top_uz_m", "top_rx_rad"};
+  const auto& names = loading_csv_columns;
   auto split = [](const std::string& line) {
     std::vector<std::string> cells;
     std::stringstream ss(line);
@@ -212,6 +215,13 @@ inline loading_path read_loading_csv(const std::string& path, double time_scale 
     throw std::runtime_error("'" + path + "': " + e.what());
   }
   return p;
+}
+
+/// Writes p in the format read_loading_csv reads (times as they are).
+inline void write_loading_csv(const std::string& file, const loading_path& p) {
+  lattice::csv_writer c(file, loading_csv_columns);
+  for (std::size_t k = 0; k < p.time.size(); ++k)
+    c.row({p.time[k], p.bottom[k].uy, p.bottom[k].uz, p.bottom[k].rx, p.top[k].uy, p.top[k].uz, p.top[k].rx});
 }
 
 /// The built-in paths: the sequence of the benchmark's tests reproduced
@@ -309,7 +319,8 @@ struct carpiuc_stage {
 
 struct carpiuc_result {
   int elements = 0, beams = 0, raised_beams = 0, weakened_beams = 0, elastic_beams = 0;
-  double t_model = 0, thickness_scale = 0, E_mu = 0, nu_M = 0, min_distance = 0;
+  double t_model = 0, thickness_scale = 0, E_mu = 0, nu_M = 0;
+  double weak_radius = 0;  ///< m, of the weakened zones
   double dt = 0, dt_crit = 0, wall_s = 0;
   long steps = 0;
   double peak_F_z = 0, peak_F_y = 0, min_F_z = 0;
@@ -318,26 +329,39 @@ struct carpiuc_result {
   Eigen::Vector3d initiation = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   double initiation_distance = std::numeric_limits<double>::quiet_NaN();
   double initiation_time = -1;
-  std::vector<Eigen::Vector3d> weak_corners;
   std::vector<carpiuc_point> curve;
   std::vector<carpiuc_stage> stages;
   std::vector<Eigen::Vector3d> beam_midpoint;
-  std::vector<float> beam_factor;  ///< F_D per beam
 };
 
-/// The notched plate (model thickness t_model) and where its weakened corners are.
+/// The notched plate (model thickness t_model), where its weakened corners are,
+/// and E_mu calibrated for E_M.
 struct carpiuc_specimen {
   lattice::specimen s;
   double t_model = 0;
   std::vector<Eigen::Vector3d> weak_corners;
+  double E_mu = 0, nu_M = 0;  ///< E_mu giving E_M, and the macro Poisson ratio with it
 };
 
 inline carpiuc_specimen build_carpiuc_plate(const carpiuc_options& o) {
   const double W = 0.2, H = 0.2, w = 0.005, zc = 0.1;
   carpiuc_specimen c;
   dbm::detail::require_positive("thickness_factor", o.thickness_factor);
+  dbm::detail::require_positive("E_M", o.E_M);
   c.t_model = o.thickness_factor * std::sqrt(W * H / double(o.elements));
   lattice::plate p{W, H, c.t_model, {}};
+  lattice::specimen_options so;
+  so.seed = o.seed;
+  so.elements = o.elements;
+  so.r_mu = o.r_mu;
+  so.density = o.density;
+  so.min_distance_factor = 0.8;  // the 2D jamming limit is about 0.83 (specimen.hpp)
+  // E_mu for E_M (linear in E_mu): one static solve on the plate without its
+  // notches (same size, element count and seed), since E_M is the mortar's
+  // modulus and the notches would lower the apparent one.
+  const auto unit = lattice::elastic_tension(lattice::build_specimen(p, so), 1e9, o.nu_mu);
+  c.E_mu = 1e9 * o.E_M / unit.E_macro;
+  c.nu_M = unit.nu_macro;
   const double x = 0.5 * c.t_model;
   if (o.notch == notch_kind::single) {
     p.notches.push_back({0.0, 0.025, zc - 0.5 * w, zc + 0.5 * w});
@@ -348,12 +372,6 @@ inline carpiuc_specimen build_carpiuc_plate(const carpiuc_options& o) {
     c.weak_corners.push_back({x, 0.040, zc - 0.5 * w});      // lower corner of the left notch
     c.weak_corners.push_back({x, W - 0.040, zc + 0.5 * w});  // upper corner of the right notch
   }
-  lattice::specimen_options so;
-  so.seed = o.seed;
-  so.elements = o.elements;
-  so.r_mu = o.r_mu;
-  so.density = o.density;
-  so.min_distance_factor = 0.8;  // the 2D jamming limit is about 0.83 (specimen.hpp)
   c.s = lattice::build_specimen(p, so);
   return c;
 }
@@ -396,53 +414,27 @@ inline double principal_angle_deg(const std::vector<Eigen::Vector3d>& p) {
 
 }  // namespace detail
 
-/// Observer of a Carpiuc run that does nothing (see cylinder_test.hpp's
-/// no_observer: start, sample for each curve point, snapshot for each stage).
-struct no_carpiuc_observer {
-  template <class Lattice>
-  void start(const Lattice&, const lattice::specimen&) {}
-  template <class Lattice>
-  void sample(const Lattice&, const carpiuc_point&) {}
-  template <class Lattice>
-  void snapshot(const Lattice&, const carpiuc_stage&) {}
-};
-
 /// Runs the loading path on the plate c (from build_carpiuc_plate(o)).
-template <class Model = carpiuc_model, class Observer = no_carpiuc_observer>
+template <class Model = carpiuc_model, class Observer = no_observer>
 carpiuc_result run_carpiuc(const carpiuc_options& o, const carpiuc_specimen& c, const loading_path& path,
                            Observer&& obs = Observer{}) {
   namespace lt = dbm::lattice;
   static_assert(Model::planar && Model::damage_factor, "the Carpiuc plates are planar scenes with F_D");
   path.validate();
   dbm::detail::require_positive("samples", double(o.samples));
-  dbm::detail::require_positive("E_M", o.E_M);
   if (!(o.fd_band >= 0)) throw parameter_error("fd_band", o.fd_band, ">= 0");
   const auto start = std::chrono::steady_clock::now();
   const lt::specimen& s = c.s;
   carpiuc_result r;
   r.t_model = c.t_model;
   r.thickness_scale = 0.05 / c.t_model;
-  r.weak_corners = c.weak_corners;
-  r.min_distance = s.min_distance;
-  // E_mu for E_M (linear in E_mu): one static solve on the plate without its
-  // notches (same size, element count and seed), since E_M is the mortar's
-  // modulus and the notches would lower the apparent one.
-  const lt::specimen unnotched = [&] {
-    lt::specimen_options so;
-    so.seed = o.seed, so.elements = o.elements, so.r_mu = o.r_mu, so.density = o.density;
-    so.min_distance_factor = 0.8;
-    return lt::build_specimen(lt::plate{0.2, 0.2, c.t_model, {}}, so);
-  }();
-  const auto unit = lt::elastic_tension(unnotched, 1e9, o.nu_mu);
-  r.E_mu = 1e9 * o.E_M / unit.E_macro;
-  r.nu_M = unit.nu_macro;
-
+  r.E_mu = c.E_mu;
+  r.nu_M = c.nu_M;
   const double spacing = c.t_model / o.thickness_factor;
-  const double weak_radius = o.weak_radius > 0 ? o.weak_radius : 2 * spacing;
+  r.weak_radius = o.weak_radius > 0 ? o.weak_radius : 2 * spacing;
   const double H = s.bounds.max().z() - s.bounds.min().z();
   r.beam_midpoint.reserve(s.beams.size());
   for (const auto& b : s.beams) r.beam_midpoint.push_back(0.5 * (s.position[b.i] + s.position[b.j]));
-  r.beam_factor.assign(s.beams.size(), 1.0f);
   const auto weak = dbm::make_damage_parameters(o.G_f, o.eps_e_weak, o.alpha);
   auto per_beam = [&](int k, const lt::beam_damage& def) {
     lt::beam_damage d = def;
@@ -450,11 +442,10 @@ carpiuc_result run_carpiuc(const carpiuc_options& o, const carpiuc_specimen& c, 
     const double z = m.z() - s.bounds.min().z();
     if (z < o.fd_band || z > H - o.fd_band) {
       d.factor = 0;
-      r.beam_factor[k] = 0;
       ++r.elastic_beams;
     }
     for (const auto& wc : c.weak_corners)
-      if ((m - wc).tail<2>().norm() < weak_radius) {
+      if ((m - wc).tail<2>().norm() < r.weak_radius) {
         d.damage = weak;
         ++r.weakened_beams;
         break;
@@ -467,7 +458,7 @@ carpiuc_result run_carpiuc(const carpiuc_options& o, const carpiuc_specimen& c, 
   r.raised_beams = lat.raised_beams();
 
   // One group per edge element; the rigid motion of its edge about the edge's centre.
-  std::vector<int> top_groups, bottom_groups;
+  std::vector<int> top_groups;  // the reactions read: the top edge's
   for (int edge = 0; edge < 2; ++edge) {
     const bool top = edge == 1;
     std::vector<int> els;
@@ -475,12 +466,14 @@ carpiuc_result run_carpiuc(const carpiuc_options& o, const carpiuc_specimen& c, 
       const double z = s.position[i].z();
       if (top ? z > s.bounds.max().z() - s.min_distance : z < s.bounds.min().z() + s.min_distance) els.push_back(i);
     }
-    Eigen::Vector2d centre(0.5 * (s.bounds.min().y() + s.bounds.max().y()), 0);
-    for (int i : els) centre.y() += s.position[i].z() / double(els.size());
+    // The edge's centre: mid-width, at the mean height of its elements.
+    const double yc = 0.5 * (s.bounds.min().y() + s.bounds.max().y());
+    double zc = 0;
+    for (int i : els) zc += s.position[i].z() / double(els.size());
     for (int i : els) {
       const int g = lat.add_group(std::string(top ? "top " : "bottom ") + std::to_string(i), {i});
-      (top ? top_groups : bottom_groups).push_back(g);
-      const double dy = s.position[i].y() - centre.x(), dz = s.position[i].z() - centre.y();
+      if (top) top_groups.push_back(g);
+      const double dy = s.position[i].y() - yc, dz = s.position[i].z() - zc;
       const loading_path* P = &path;
       lat.impose_velocity(g, lt::dof::y, [P, top, dy, dz](double t) {
         const edge_motion e = P->at(top, t), v = P->rate(top, t);

@@ -155,13 +155,15 @@ struct cylinder_test_result {
 /// Observer of a run: does nothing.  An observer has start() called once,
 /// sample() for each point of the curve and snapshot() for each damage
 /// snapshot, with the lattice; discard_snapshots() voids the snapshots so far.
+/// (The Carpiuc runs, carpiuc_test.hpp, call the same three with their own
+/// point and stage types.)
 struct no_observer {
   template <class Lattice>
   void start(const Lattice&, const lattice::specimen&) {}
-  template <class Lattice>
-  void sample(const Lattice&, const curve_point&) {}
-  template <class Lattice>
-  void snapshot(const Lattice&, const damage_snapshot&) {}
+  template <class Lattice, class Point>
+  void sample(const Lattice&, const Point&) {}
+  template <class Lattice, class Snapshot>
+  void snapshot(const Lattice&, const Snapshot&) {}
   /// The snapshots so far were not past the real peak: forget them.
   void discard_snapshots() {}
 };

@@ -93,18 +93,15 @@ damage_state<T> update_damage(const damage_state<T>& previous, const mixed_mode_
 template <class T>
 damage_state<T> update_damage(const damage_state<T>& previous, const mixed_mode_state<T>& m,
                               const T& F) {
-  using std::max;
   using std::min;
   DBM_ASSERT(F >= T(0) && F <= T(1));
-  const T lambda = softening_length(m);
-  DBM_ASSERT(!(lambda <= T(0)));
-  const T excess = max(T(m.opening - m.elastic_limit), T(0));
-  const bool cut = excess >= lambda * detail::ln_100<T>();
+  // The plain law from an undamaged state: 1 - D_law at m, or broken (1 - D_law
+  // = 0) at the cut-off.
+  const damage_state<T> law = update_damage(damage_state<T>{}, m);
   damage_state<T> next;
-  next.broken = previous.broken || (cut && F >= T(1));
-  // At the cut-off the law's 1 - D_law is 0 (eq 4), whatever F.
-  const T law = cut ? T(0) : detail::exponential_fraction(m, lambda, excess);
-  next.one_minus_D = next.broken ? T(0) : T(min(previous.one_minus_D, T((T(1) - F) + F * law)));
+  next.broken = previous.broken || (law.broken && F >= T(1));
+  next.one_minus_D =
+      next.broken ? T(0) : T(min(previous.one_minus_D, T((T(1) - F) + F * law.one_minus_D)));
   return next;
 }
 

@@ -63,7 +63,17 @@ TEST_CASE("loading path CSV: read, interpolated, and refused when malformed") {
                        doctest::Contains("start from 0"), std::runtime_error);
   CHECK_THROWS_AS(ex::read_loading_csv("no_such_file.csv"), std::runtime_error);
   CHECK_THROWS_AS(ex::read_loading_csv(good, -1.0), std::invalid_argument);
-  for (const char* n : {"good", "nocol", "nan", "text", "order", "start"})
+  // What write_loading_csv writes (the carpiuc program's loading.csv) reads back.
+  const auto built = ex::builtin_path(ex::notch_kind::double_notch, 44e-6, 6e-3);
+  ex::write_loading_csv("carpiuc_test_written.csv", built);
+  const auto back = ex::read_loading_csv("carpiuc_test_written.csv");
+  REQUIRE(back.time.size() == built.time.size());
+  for (std::size_t k = 0; k < built.time.size(); ++k) {
+    CHECK(back.time[k] == doctest::Approx(built.time[k]).epsilon(1e-15));
+    CHECK(back.top[k].uz == doctest::Approx(built.top[k].uz).epsilon(1e-15));
+    CHECK(back.top[k].rx == doctest::Approx(built.top[k].rx).epsilon(1e-15));
+  }
+  for (const char* n : {"good", "nocol", "nan", "text", "order", "start", "written"})
     std::remove(("carpiuc_test_" + std::string(n) + ".csv").c_str());
 }
 
@@ -122,13 +132,12 @@ ex::carpiuc_result run(ex::notch_kind n, int elements, bool closure) {
 
 TEST_CASE("single notch: initiation in the weakened zone, the shear reversal turns the band") {
   const auto r = run(ex::notch_kind::single, 1500, true);
-  const double weak_radius = 2 * r.t_model / 0.5;  // two spacings (thickness factor 0.5)
   MESSAGE("initiation at y " << r.initiation.y() << ", z " << r.initiation.z() << ", "
                              << r.initiation_distance << " m from the weakened corner; bands "
                              << r.stages[0].band_angle_deg << ", " << r.stages[1].band_angle_deg
                              << " deg; peak F_z " << r.peak_F_z << " N; " << r.raised_beams << " raised");
   REQUIRE(r.initiation_time >= 0);
-  CHECK(r.initiation_distance < weak_radius);
+  CHECK(r.initiation_distance < r.weak_radius);
   REQUIRE(r.stages.size() == 4);
   CHECK(r.stages[0].new_damaged >= 20);  // a crack, not a beam or two
   CHECK(r.stages[1].new_damaged >= 10);
@@ -150,7 +159,7 @@ TEST_CASE("double notch: right notch first; with closure the closed crack carrie
                              << " / " << without.min_F_z << " N");
   REQUIRE(with.initiation_time >= 0);
   CHECK(with.initiation.y() > 0.1);  // the right notch
-  CHECK(with.initiation_distance < 2 * with.t_model / 0.5);
+  CHECK(with.initiation_distance < with.weak_radius);
   // Stage b (unloaded into compression): the damaged beams carry compression,
   // with closure about 4 times more (measured -30.9 and -7.7 kN).
   CHECK(with.stages[1].crack_axial_force < 0);
