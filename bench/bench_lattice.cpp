@@ -122,8 +122,10 @@ void plain_elastic_loop(dbm::beam_arrays<T>& b, const T* X, const T* Q, dbm::bea
     T a1[3], u1[3], a2[3], u2[3], v1[3], v2[3];
     d::frame_axes(Q[4 * e1 + 3], Q[4 * e1], Q[4 * e1 + 1], Q[4 * e1 + 2], r1w[k], r1x[k], r1y[k], r1z[k], a1, u1);
     d::frame_axes(Q[4 * e2 + 3], Q[4 * e2], Q[4 * e2 + 1], Q[4 * e2 + 2], r2w[k], r2x[k], r2y[k], r2z[k], a2, u2);
-    d::transport_select(a1, u1, ex, v1);
-    d::transport_select(a2, u2, ex, v2);
+    const T n1 = std::sqrt(d::transport_select(a1, u1, ex, v1));  // |v1|, v1 not yet normalised
+    const T n2 = std::sqrt(d::transport_select(a2, u2, ex, v2));
+    const T inv_n12 = T(1) / (n1 * n2);
+    for (int c = 0; c < 3; ++c) v1[c] *= n2 * inv_n12, v2[c] *= n1 * inv_n12;
     const T cos_t = v1[0] * v2[0] + v1[1] * v2[1] + v1[2] * v2[2];
     const T sin_t = ex[0] * (v1[1] * v2[2] - v1[2] * v2[1]) + ex[1] * (v1[2] * v2[0] - v1[0] * v2[2]) +
                     ex[2] * (v1[0] * v2[1] - v1[1] * v2[0]);

@@ -132,12 +132,19 @@ DBM_INLINE void tilt_select(T ax, T ay, T az, const T* ex, const T* ey, const T*
   const bool small = (c > T(0)) & (s2 < T(1e-8));
   const bool reversed = !(s2 > T(0)) & !small;
   const T k_series = T(1) + s2 * (T(1) / T(6) + s2 * (T(3) / T(40)));
-  const T inv_s = T(1) / (s > T(0) ? s : T(1));  // one division for k and the cap
+  // 1/s (for k and the cap) and 1/c (for the slopes) from one division, the
+  // divider being what bounds this loop (docs/performance.md).  1/c is only
+  // used when the slope is within the cap, s < cap c, which needs c > 1/cap
+  // roughly (the axis is a unit vector); below 1e-4 (cap = 1e3) c is replaced
+  // by 1, so the product s_safe c_safe never underflows where 1/s would not.
+  const T s_safe = s > T(0) ? s : T(1);
+  const T c_safe = c > T(1e-4) ? c : T(1);
+  const T inv_sc = T(1) / (s_safe * c_safe);
+  const T inv_s = c_safe * inv_sc, inv_c = s_safe * inv_sc;
   const T k_general = branch_free_atan2(s, c) * inv_s;
   const T k = small ? k_series : k_general;
   const T cap = T(max_end_slope);
   const bool within = small | (s < cap * c);
-  const T inv_c = T(1) / (c != T(0) ? c : T(1));
   const T sat = cap * inv_s;
   // Every candidate computed, then selected: a select between two computed
   // values needs no -fno-trapping-math to be vectorised (arithmetic inside a
@@ -166,21 +173,23 @@ DBM_INLINE void frame_axes(T w1, T x1, T y1, T z1, T w2, T x2, T y2, T z2, T* a,
 }
 
 /// detail::transport() with its switch as a select: u carried onto the plane
-/// normal to e by the minimal rotation a -> e, normalised.
+/// normal to e by the minimal rotation a -> e, not normalised (the caller
+/// normalises both ends with one division); returns |w|^2, at least about
+/// 1e-12.  The carried vector is formed times (1 + a.e) > 1e-6, which the
+/// normalisation removes: no division for the coefficient.  (Divisions are
+/// what this loop is most sensitive to, docs/performance.md.)
 template <class T>
-DBM_INLINE void transport_select(const T* a, const T* u, const T* e, T* v) {
+DBM_INLINE T transport_select(const T* a, const T* u, const T* e, T* w) {
   const T one_plus_c = T(1) + a[0] * e[0] + a[1] * e[1] + a[2] * e[2];
   const bool regular = one_plus_c > T(1e-6);
-  const T coef = (e[0] * u[0] + e[1] * u[1] + e[2] * u[2]) / (regular ? one_plus_c : T(1));
-  T w[3];
+  const T eu = e[0] * u[0] + e[1] * u[1] + e[2] * u[2];
   for (int k = 0; k < 3; ++k) {
-    const T carried = u[k] - coef * (a[k] + e[k]), reversed = -u[k];
+    const T carried = one_plus_c * u[k] - eu * (a[k] + e[k]), reversed = -u[k];
     w[k] = regular ? carried : reversed;
   }
   const T ew = e[0] * w[0] + e[1] * w[1] + e[2] * w[2];
   for (int k = 0; k < 3; ++k) w[k] -= ew * e[k];
-  const T inv = T(1) / std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-  for (int k = 0; k < 3; ++k) v[k] = w[k] * inv;
+  return w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
 }
 
 }  // namespace detail
@@ -249,8 +258,11 @@ void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T
     detail::frame_axes(Q[o1 + 3], Q[o1], Q[o1 + 1], Q[o1 + 2], r1w[k], r1x[k], r1y[k], r1z[k], a1, u1);
     detail::frame_axes(Q[o2 + 3], Q[o2], Q[o2 + 1], Q[o2 + 2], r2w[k], r2x[k], r2y[k], r2z[k], a2, u2);
     T v1[3], v2[3];
-    detail::transport_select(a1, u1, ex, v1);
-    detail::transport_select(a2, u2, ex, v2);
+    const T n1 = sqrt(detail::transport_select(a1, u1, ex, v1));
+    const T n2 = sqrt(detail::transport_select(a2, u2, ex, v2));
+    const T inv_n12 = T(1) / (n1 * n2);  // 1/n1 and 1/n2 from one division
+    const T inv_n1 = n2 * inv_n12, inv_n2 = n1 * inv_n12;
+    for (int c = 0; c < 3; ++c) v1[c] *= inv_n1, v2[c] *= inv_n2;
     const T cos_t = v1[0] * v2[0] + v1[1] * v2[1] + v1[2] * v2[2];
     const T cx = v1[1] * v2[2] - v1[2] * v2[1], cy = v1[2] * v2[0] - v1[0] * v2[2],
             cz = v1[0] * v2[1] - v1[1] * v2[0];
@@ -258,7 +270,12 @@ void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T
     const T theta_t = detail::branch_free_atan2(sin_t, cos_t);
     // Bisector e_y (see deformation()): v1 + v2, or +-e_x x (v1 - v2).
     const T dv[3] = {v1[0] - v2[0], v1[1] - v2[1], v1[2] - v2[2]};
-    const T sg = theta_t < T(0) ? T(-1) : T(1);
+    // The sign of theta_t read from its arguments, so that the frame does not
+    // wait for the atan2 (a long dependency chain): theta_t < 0 exactly when
+    // sin_t < 0, or sin_t = -0 with cos_t < 0 (atan2(-0, x < 0) = -pi).
+    const bool sin_negative = detail::bit_cast_value<typename detail::float_bits<T>::integer>(sin_t) < 0;
+    const bool theta_negative = (sin_t < T(0)) | (sin_negative & (cos_t < T(0)));
+    const T sg = theta_negative ? T(-1) : T(1);
     const bool near = cos_t >= T(0);
     const T sum[3] = {v1[0] + v2[0], v1[1] + v2[1], v1[2] + v2[2]};
     const T turned[3] = {sg * (ex[1] * dv[2] - ex[2] * dv[1]), sg * (ex[2] * dv[0] - ex[0] * dv[2]),
@@ -302,13 +319,22 @@ void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T
       const mixed_mode_state<T> m = mixed_mode(c, o);
 
       // ---- damage (eq 2-4; update_damage()) ----
-      const T lambda = softening_length(m);
+      // softening_length() is lambda = N / P, N = G~f - K~ de~^2 / 2 > 0 (no
+      // snap-back), P = K~ de~ > 0: the cut-off excess >= lambda ln(100) and the
+      // law (de~ / open) exp(-excess / lambda) are written with one division,
+      // R = 1 / (open N), instead of three.
+      const T P = m.stiffness * m.elastic_limit;
+      const T N_soft = m.fracture_energy - T(0.5) * P * m.elastic_limit;
       const T excess_raw = m.opening - m.elastic_limit;
       const T excess = excess_raw > T(0) ? excess_raw : T(0);
       const bool was_broken = broken_a[k] != T(0);
-      const bool cut = excess >= lambda * detail::ln_100<T>();
+      const bool cut = excess * P >= N_soft * detail::ln_100<T>();
       const T open = m.opening > m.elastic_limit ? m.opening : m.elastic_limit;
-      const T law = m.elastic_limit / open * detail::branch_free_exp(T(-excess / lambda));
+      const T R = T(1) / (open * N_soft);
+      // (open R) = 1 / N: no overflow of excess P open for huge openings.  Below
+      // the elastic limit the fraction is exactly 1 (de~ N R may round below 1).
+      const T softened = (m.elastic_limit * N_soft) * R * detail::branch_free_exp(T(-(excess * P) * (open * R)));
+      const T law = excess > T(0) ? softened : T(1);
       bool now_broken;
       T fraction;
       if constexpr (Model::damage_factor) {

@@ -75,9 +75,12 @@ DBM_INLINE mixed_mode_state<T> mixed_mode(const T& a, const T& b, const T& K_I, 
   const T q_ratio = min(K_d, K_ot) / (K_hi > T(0) ? K_hi : T(1));
   const T q = K_hi > T(0) ? q_ratio : T(0);
   m.stiffness = K_hi * sqrt((T(1) + q * q) / n2);
-  m.elastic_limit = de_d * sqrt(n2 / denom);
-  const T G_dom = G_d / denom;
-  const T G_oth = G_o * x / denom;
+  // One division for the three quotients by denom (in [1, 1 + r^2], never
+  // small): the division is the costly operation of a vectorised beam loop.
+  const T inv_denom = T(1) / denom;
+  m.elastic_limit = de_d * sqrt(n2 * inv_denom);
+  const T G_dom = G_d * inv_denom;
+  const T G_oth = G_o * x * inv_denom;
   m.fracture_energy_I = mode_I_dominant ? G_dom : G_oth;
   m.fracture_energy_II = mode_I_dominant ? G_oth : G_dom;
   m.fracture_energy = G_dom + G_oth;

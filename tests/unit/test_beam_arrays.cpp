@@ -182,3 +182,67 @@ TEST_CASE("update_beams: broken beams with closure push apart only when compress
     CHECK(arr.broken[0] == 1);
   }
 }
+
+// The frame's special cases, which the histories above do not reach: twists
+// beyond 90 degrees (the bisector of the end axes turned, its sign read from
+// sin_t and cos_t), tilts past the slope cap and end axes pointing backwards.
+// One update from the rest state, loads and 1 - D against update_beam().
+TEST_CASE_TEMPLATE("update_beams agrees with update_beam at large twists and tilts", T, float, double) {
+  using V = Eigen::Matrix<T, 3, 1>;
+  using Q = Eigen::Quaternion<T>;
+  const auto params = dbm::make_damage_parameters(T(50), T(8e-5), T(8));
+  const T L0 = T(3.6e-3);
+  const dbm::element_state<T> a{V(0, 0, 0), Q::Identity()};
+  const dbm::element_state<T> b{V(L0, 0, 0), Q::Identity()};
+  const auto rest = dbm::make_damaging_beam(0, 1, a, b, T(189.5e9), T(0.3), T(1.08e-3), T(9.5e-6), params);
+  const double pi = 3.14159265358979323846, deg = pi / 180;
+  const double twists[] = {-179, -135, -91, -90.001, -89.999, -45, 0, 45, 89.999, 90.001, 91, 135, 179};
+  const double tilts[] = {0, 0.3, 1.5, 2.5, 3.1, pi};  // rad; from 2.5 on the axis points backwards
+  const double eps = std::numeric_limits<T>::epsilon();
+  double worst = 0;
+  int cases = 0;
+  auto check_model = [&](auto model_tag) {
+    using Model = decltype(model_tag);
+    for (double tw : twists)
+      for (double ti : tilts) {
+        const dbm::element_state<T> a2{a.position, Q(Eigen::AngleAxis<T>(T(ti), V(0, 1, 0)))};
+        const dbm::element_state<T> b2{V(L0 * T(1.00001), T(1e-6), 0), Q(Eigen::AngleAxis<T>(T(tw * deg), V(1, 0, 0)))};
+        dbm::beam_arrays<T> arr;
+        arr.push_back(rest);
+        dbm::beam_load_arrays<T> out;
+        out.resize(1);
+        T pos[6], q[8];
+        for (int c = 0; c < 3; ++c) pos[c] = a2.position[c], pos[3 + c] = b2.position[c];
+        for (int c = 0; c < 4; ++c) q[c] = a2.orientation.coeffs()[c], q[4 + c] = b2.orientation.coeffs()[c];
+        dbm::update_beams<Model>(arr, 0, 1, pos, q, out);
+        auto ref = rest;
+        const auto r = dbm::update_beam<Model>(ref, a2, b2);
+        const auto& p = rest.bond.props;
+        const double EA_L0 = double(p.E0 * p.area() / p.L0), EI_L0 = double(p.E0 * p.second_moment() / p.L0);
+        const double GJ_L0 = double(p.shear_modulus() * p.polar_moment() / p.L0);
+        const double F_unit = eps * (EA_L0 * double(p.L0) + 12 * EI_L0 / double(p.L0) + double(r.loads.force_1.norm()));
+        const double M_unit = eps * (6 * EI_L0 + GJ_L0 + double(std::max(r.loads.moment_1.norm(), r.loads.moment_2.norm())));
+        const V F(out.fx[0], out.fy[0], out.fz[0]), M1(out.m1x[0], out.m1y[0], out.m1z[0]),
+            M2(out.m2x[0], out.m2y[0], out.m2z[0]);
+        REQUIRE(F.allFinite());
+        REQUIRE(M1.allFinite());
+        REQUIRE(M2.allFinite());
+        // An end axis exactly backwards (tilt pi) makes the twist +-pi, a
+        // discontinuity of the model where rounding picks the sign of the
+        // torque (it does differ in float): there only the force is compared.
+        const bool at_pi = ti == pi;
+        worst = std::max(worst, double((F - r.loads.force_1).norm()) / F_unit);
+        if (!at_pi) {
+          worst = std::max(worst, double((M1 - r.loads.moment_1).norm()) / M_unit);
+          worst = std::max(worst, double((M2 - r.loads.moment_2).norm()) / M_unit);
+        }
+        CHECK((arr.broken[0] != T(0)) == ref.damage.broken);
+        CHECK(std::fabs(double(arr.one_minus_D[0] - ref.damage.one_minus_D)) <= 64 * eps);
+        ++cases;
+      }
+  };
+  check_model(dbm::model<fx::none>{});
+  check_model(dbm::model<>{});
+  MESSAGE("worst load difference over " << cases << " cases: " << worst << " rounding units");
+  CHECK(worst <= 64);
+}

@@ -545,9 +545,19 @@ private:
     const T n2 = w.squaredNorm();
     const T n = sqrt(n2);
     const T half = T(0.5) * dt_ * n;
-    // sin(half) / n = dt/2 sinc(half); the series below 1e-4 avoids 0/0 and is
-    // exact to rounding there (next term half^4 / 120).
-    const T s = half > T(1e-4) ? T(sin(half) / n) : T(T(0.5) * dt_ * (T(1) - half * half / T(6)));
+    // sin(half) / n = dt/2 sinc(half).  A step turns an element by far less
+    // than 0.01 rad, where the Taylor series to half^8 are exact to rounding
+    // (next terms half^10 / 10! < 3e-27 and half^10 / 11!) and avoid both 0/0
+    // and the two libm calls, which were most of the element update's cost.
+    if (half < T(1e-2)) {
+      const T h2 = half * half;
+      auto by = [h2](int k) { return h2 * (T(1) / T(k)); };  // folded: no division
+      const T c = T(1) - by(2) * (T(1) - by(12) * (T(1) - by(30) * (T(1) - by(56))));
+      const T sinc = T(1) - by(6) * (T(1) - by(20) * (T(1) - by(42) * (T(1) - by(72))));
+      const T s = T(0.5) * dt_ * sinc;
+      return Eigen::Quaternion<T>(c, s * w.x(), s * w.y(), s * w.z());
+    }
+    const T s = sin(half) / n;
     return Eigen::Quaternion<T>(cos(half), s * w.x(), s * w.y(), s * w.z());
   }
 
