@@ -1,10 +1,13 @@
 #!/usr/bin/python3
 """Plots and tables of docs/verification.md from the results of scripts/run_verification.sh.
 
-usage: plot_verification.py RESULTS_DIR IMG_DIR      (Debian's python3-matplotlib, numpy)
+usage: plot_verification.py RESULTS_DIR IMG_DIR [--paper-speed-only]
+       (Debian's python3-matplotlib, numpy)
 
 Writes IMG_DIR/verification_*.png and RESULTS_DIR/numbers.md (the tables of the doc).
 Runs that are missing are left out of the plots and marked "not run" in the tables.
+--paper-speed-only makes only the figure and tables of run_verification.sh section 9
+(the convergence at 1.6 mm/s), leaving the other figures as they are.
 """
 import csv
 import json
@@ -150,9 +153,11 @@ def fig_compression_pattern(res, img):
     plt.close(fig)
 
 
-def fig_convergence(res, img, lines):
+def fig_convergence(res, img, lines, subs=("convergence", "convergence_5700"),
+                    title="Convergence of the tension test, 100 mm/s (paper Fig. 11)",
+                    name="verification_convergence.png", wall_label="wall time per run (s), one thread"):
     rows = []
-    for sub in ("convergence", "convergence_5700"):
+    for sub in subs:
         p = os.path.join(res, sub, "convergence.csv")
         if os.path.exists(p):
             rows += list(csv.DictReader(open(p)))
@@ -197,11 +202,11 @@ def fig_convergence(res, img, lines):
     axes[2].set_xscale("log")
     axes[2].set_yscale("log")
     axes[2].set_xlabel("elements")
-    axes[2].set_ylabel("wall time per run (s), one thread")
+    axes[2].set_ylabel(wall_label)
     axes[2].grid(True, alpha=0.3)
-    fig.suptitle("Convergence of the tension test, 100 mm/s (paper Fig. 11)", fontsize=10)
+    fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(os.path.join(img, "verification_convergence.png"))
+    fig.savefig(os.path.join(img, name))
     plt.close(fig)
 
 
@@ -347,11 +352,30 @@ def energy_check(res, lines):
         lines.append(f"| {sub}/{name} | {work:.1f} | {first.get(0.05, 'never')} | {first.get(0.2, 'never')} |")
 
 
+PAPER_SPEED_CONVERGENCE = tuple(f"paper_speed/convergence_{n}" for n in (1700, 5700, 13000, 22000))
+
+
+def fig_convergence_paper_speed(res, img, lines):
+    fig_convergence(res, img, lines, PAPER_SPEED_CONVERGENCE,
+                    "Convergence of the tension test at the paper's 1.6 mm/s, dt = 0.5 dt_crit (paper Fig. 11)",
+                    "verification_convergence_paper_speed.png", "wall time per run (s), two threads")
+
+
 def main():
-    if len(sys.argv) != 3:
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    only_paper_speed = "--paper-speed-only" in sys.argv[1:]
+    if len(args) != 2:
         sys.exit(__doc__)
-    res, img = sys.argv[1], sys.argv[2]
+    res, img = args
     os.makedirs(img, exist_ok=True)
+    if only_paper_speed:
+        lines = ["## convergence at 1.6 mm/s"]
+        fig_convergence_paper_speed(res, img, lines)
+        out = os.path.join(res, "numbers_paper_speed.md")
+        open(out, "w").write("\n".join(lines) + "\n")
+        print("\n".join(lines))
+        print(f"wrote {out} and {img}/verification_convergence_paper_speed.png")
+        return
     lines = ["## tension"]
     fig_tension(res, img, lines)
     fig_damage_heights(res, img, ("tension", "n600_s1"),
@@ -365,6 +389,8 @@ def main():
                        "verification_tension_damage_5700.png")
     lines += ["", "## convergence"]
     fig_convergence(res, img, lines)
+    lines += ["", "## convergence at 1.6 mm/s"]
+    fig_convergence_paper_speed(res, img, lines)
     lines += ["", "## alpha in tension"]
     fig_alpha_tension(res, img, lines)
     lines += ["", "## tension-unload-compression"]

@@ -365,7 +365,7 @@ public:
     for (double* v : {&time_, &external_work_, &damping_work_, &initial_energy_}) *v = get_value<double>(buf, at);
     for (auto* a : {&position_, &velocity_, &omega_, &force_, &torque_}) get_array(buf, at, *a);
     for (auto& q : orientation_) get(buf, at, q.coeffs().data(), 4 * sizeof(T));
-    sync_beams();
+    // Every beam's state is overwritten in both copies: nothing to synchronise.
     for (std::size_t k = 0; k < beams_.size(); ++k) {
       auto& b = beams_[k];
       b.damage.one_minus_D = get_value<T>(buf, at);
@@ -374,6 +374,7 @@ public:
       b.dissipated_II = get_value<T>(buf, at);
       arrays_.set_state(k, b);
     }
+    beams_stale_ = false;
     for (auto& g : groups_) {
       get(buf, at, g.current.data(), sizeof g.current);
       get(buf, at, g.displacement.data(), sizeof g.displacement);
