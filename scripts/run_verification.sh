@@ -2,7 +2,7 @@
 # Reruns every specimen test that docs/verification.md reports (paper section 3),
 # then makes its plots (scripts/plot_verification.py -> docs/img/verification_*.png).
 # About 25 minutes on one core for sections 1-7, one run at a time, one thread; sections 8
-# and 9 (the paper's speed) add about 40 minutes on one thread and 70 on two.
+# and 9 (the paper's speed) add about 40 minutes on one thread and 90 on two.
 #
 #   scripts/run_verification.sh [RESULTS_DIR]      (default: results/verification)
 #
@@ -95,28 +95,26 @@ for n in 1700 5700; do
   "$bin/cylinder_tension" --elements "$n" --speed 0.0016 --seed 1 --out "$out/paper_speed/n${n}_s1" || true
 done
 
-# 9. The paper's speed with dt = 0.5 dt_crit (docs/accuracy-cost.md, "dt at the paper's speed":
-#    at 5700 elements the same peak to 4 digits and G_f within 1% of dt = 0.1, for a fifth of
-#    the steps): compression of 600 elements from 12.5 down to 1.6 mm/s, seeds 1-3, clamped
-#    and alpha 1, 2, 16 at 1.6 mm/s; 1700 elements at 1.6 mm/s; the convergence sizes 1700
-#    (3 seeds), 5700 (5 seeds), 13000 and 22000 (one each) in tension at 1.6 mm/s.  Two threads
-#    for the convergence runs: about 70 minutes more on two cores.
-for v in 0.0125 0.00625 0.0032 0.0016; do
-  log "compression free at $v m/s, dt 0.5 dt_crit"
-  "$bin/cylinder_compression" --elements 600 --speed "$v" --seed 1 --dt-ratio 0.5 --out "$out/paper_speed/compression/free_v$v" || true
+# 9. The paper's speed.  Compression of 600 elements from 12.5 down to 1.6 mm/s (dt = 0.1
+#    dt_crit: at 3.2 mm/s, 0.5 gave a 18% higher peak), seeds 1-3, clamped and alpha 1, 2, 16
+#    at 1.6 mm/s; then the convergence sizes in tension at 1.6 mm/s with dt = 0.5 dt_crit
+#    (docs/accuracy-cost.md, "dt at the paper's speed": at 5700 elements the same peak to 4
+#    digits and G_f within 1% of dt = 0.1, for a fifth of the steps): 1700 (3 seeds), 5700
+#    (5 seeds), 13000 and 22000 (one each), two threads.  About 90 minutes more on two cores.
+for v in 0.0125 0.0032 0.0016; do
+  log "compression free at $v m/s"
+  "$bin/cylinder_compression" --elements 600 --speed "$v" --seed 1 --out "$out/paper_speed/compression/free_v$v" || true
 done
 for s in 2 3; do
   log "compression free at 1.6 mm/s, seed $s"
-  "$bin/cylinder_compression" --elements 600 --speed 0.0016 --seed "$s" --dt-ratio 0.5 --out "$out/paper_speed/compression/free_s${s}_v0.0016" || true
+  "$bin/cylinder_compression" --elements 600 --speed 0.0016 --seed "$s" --out "$out/paper_speed/compression/free_s${s}_v0.0016" || true
 done
 log "compression clamped at 1.6 mm/s"
-"$bin/cylinder_compression" --elements 600 --speed 0.0016 --seed 1 --ends clamped --dt-ratio 0.5 --out "$out/paper_speed/compression/clamped_v0.0016" || true
+"$bin/cylinder_compression" --elements 600 --speed 0.0016 --seed 1 --ends clamped --out "$out/paper_speed/compression/clamped_v0.0016" || true
 for a in 1 2 16; do
   log "compression free at 1.6 mm/s, alpha $a"
-  "$bin/cylinder_compression" --elements 600 --speed 0.0016 --seed 1 --alpha "$a" --dt-ratio 0.5 --out "$out/paper_speed/compression/free_a${a}_v0.0016" || true
+  "$bin/cylinder_compression" --elements 600 --speed 0.0016 --seed 1 --alpha "$a" --out "$out/paper_speed/compression/free_a${a}_v0.0016" || true
 done
-log "compression 1700 elements at 1.6 mm/s"
-"$bin/cylinder_compression" --elements 1700 --speed 0.0016 --seed 1 --dt-ratio 0.5 --threads 2 --out "$out/paper_speed/compression/n1700_free_v0.0016" || true
 for ns in 1700:3 5700:5 13000:1 22000:1; do
   log "convergence at 1.6 mm/s: ${ns%:*} elements x ${ns#*:} seeds"
   "$bin/convergence" --sizes "${ns%:*}" --seeds "${ns#*:}" --speed 0.0016 --dt-ratio 0.5 --threads 2 --out "$out/paper_speed/convergence_${ns%:*}" || true
