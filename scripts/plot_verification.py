@@ -321,11 +321,11 @@ def broken_count(d):
     return int(float(rows[-1]["broken_beams"]))
 
 
-def energy_check(res, lines):
+def energy_check(res, lines, runs=None):
     """Where the energy balance breaks: the first point past 2 J/m^2 of work where
     kinetic + elastic + dissipated differs from the stress-displacement work by more than 5%
     and 20% (the integrator's own external work is not used: see docs/verification.md)."""
-    runs = [("tension", f"n600_s{s}") for s in range(1, 6)] + [("tension", "n1700_s1"),
+    runs = runs or [("tension", f"n600_s{s}") for s in range(1, 6)] + [("tension", "n1700_s1"),
             ("convergence_5700", "n5700_s1"), ("tension_compression", "closure"),
             ("tension_compression", "no_closure"), ("compression", "free_s1"), ("compression", "clamped_s1"),
             ("compression", "free_v0.05"), ("compression", "free_v0.0125"), ("tension", "n5700_s1")]
@@ -371,6 +371,13 @@ def main():
     if only_paper_speed:
         lines = ["## convergence at 1.6 mm/s"]
         fig_convergence_paper_speed(res, img, lines)
+        lines += ["", "## energy balance at 1.6 mm/s"]
+        runs = []
+        for sub in PAPER_SPEED_CONVERGENCE:
+            d = os.path.join(res, sub)
+            if os.path.isdir(d):
+                runs += [(sub, n) for n in sorted(os.listdir(d)) if n.startswith("n") and os.path.isdir(os.path.join(d, n))]
+        energy_check(res, lines, runs)
         out = os.path.join(res, "numbers_paper_speed.md")
         open(out, "w").write("\n".join(lines) + "\n")
         print("\n".join(lines))

@@ -23,6 +23,9 @@ inline void add_cylinder_options(CLI::App& app, cylinder_test_options& o) {
   app.add_option("--dt-ratio", o.dt_ratio, "dt / dt_crit, in (0, 1)")->capture_default_str();
   app.add_option("--max-strain", o.max_strain, "|strain| at which the run stops if it has not ended")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--end-depth", o.end_depth,
+                 "end groups: elements within this many minimum distances of the end faces")
+      ->capture_default_str()->check(CLI::Range(0.5, 10.0));
 }
 
 /// What every cylinder test records in summary.json.
@@ -30,7 +33,7 @@ inline void set_cylinder_summary(summary& sum, const cylinder_test_options& o, c
   sum.set("elements", r.elements).set("beams", r.beams).set("steps", r.steps);
   sum.set("dt", r.dt).set("dt_crit", r.dt_crit).set("dt_ratio", o.dt_ratio);
   sum.set("coordination", r.coordination).set("raised_beams", r.raised_beams);
-  sum.set("program", to_string(o.program)).set("ends", to_string(o.ends));
+  sum.set("program", to_string(o.program)).set("ends", to_string(o.ends)).set("end_depth", o.end_depth);
   sum.set("speed_m_s", o.speed).set("E_mu_Pa", o.E_mu).set("r_mu", o.r_mu).set("nu_mu", o.nu_mu);
   sum.set("G_f_I_J_m2", o.G_f).set("eps_e_I", o.eps_e).set("alpha", o.alpha);
   sum.set("peak_stress_Pa", r.peak_stress).set("peak_strain", r.peak_strain);

@@ -5,8 +5,8 @@
 // and tests/unit/test_cylinder_tests.cpp run the same code.  Needs the
 // specimen builder (voro++) and nothing of the examples' command line.
 //
-// Set-up: the elements within one minimum distance of each end face form the
-// end groups ("bottom", "top").  They move axially at -+ speed / 2, so that the
+// Set-up: the elements within one minimum distance (end_depth of them) of each
+// end face form the end groups ("bottom", "top").  They move axially at -+ speed / 2, so that the
 // elongation rate is `speed`.  Free ends (paper Fig. 14 left, frictionless
 // plates): only the axial velocity is imposed.  Clamped ends (Fig. 14 right):
 // the lateral velocities and the three rotations are held at zero as well.
@@ -80,6 +80,10 @@ struct cylinder_test_options {
   loading_program program = loading_program::tension;
   end_condition ends = end_condition::free;
   double speed = 1.6e-3;  ///< elongation (or shortening) rate of the specimen, m/s (paper: 1.6e-3)
+  /// The end groups: the elements within this many minimum distances of each end
+  /// face (1: one layer).  Thicker groups move where the driven part meets the
+  /// free lattice (the localisation test of docs/verification.md, section 1).
+  double end_depth = 1;
   double max_strain = 2e-3;  ///< |strain| at which the run stops if it has not ended otherwise
   /// Tension: complete failure when the stress is below this fraction of the peak,
   /// past twice the peak strain.
@@ -232,8 +236,8 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
 
   std::vector<int> bottom, top;
   for (int i = 0; i < s.element_count(); ++i) {
-    if (s.position[i].z() < s.min_distance) bottom.push_back(i);
-    else if (s.position[i].z() > o.length - s.min_distance) top.push_back(i);
+    if (s.position[i].z() < o.end_depth * s.min_distance) bottom.push_back(i);
+    else if (s.position[i].z() > o.length - o.end_depth * s.min_distance) top.push_back(i);
   }
   const int gb = lat.add_group("bottom", bottom), gt = lat.add_group("top", top);
   // The elongation rate of the current leg, changed at the reversal; the groups
