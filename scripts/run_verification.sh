@@ -115,6 +115,23 @@ for a in 1 2 16; do
   log "compression free at 1.6 mm/s, alpha $a"
   "$bin/cylinder_compression" --elements 600 --speed 0.0016 --seed 1 --alpha "$a" --out "$out/paper_speed/compression/free_a${a}_v0.0016" || true
 done
+# The time-step checks of compression (docs/verification.md section 5).
+for r in 0.05 0.3 0.5; do
+  "$bin/cylinder_compression" --elements 600 --speed 0.0032 --seed 1 --dt-ratio "$r" --out "$out/paper_speed/compression_dt/free_v0.0032_dt$r" || true
+done
+for r in 0.05 0.5; do
+  "$bin/cylinder_compression" --elements 600 --speed 0.0125 --seed 1 --dt-ratio "$r" --out "$out/paper_speed/compression_dt/free_v0.0125_dt$r" || true
+done
+for r in 0.05 0.1 0.5; do
+  "$bin/cylinder_compression" --elements 600 --speed 0.0125 --seed 1 --ends clamped --dt-ratio "$r" --out "$out/paper_speed/compression_dt/clamped_v0.0125_dt$r" || true
+done
+"$bin/cylinder_compression" --elements 600 --speed 0.0016 --seed 2 --dt-ratio 0.5 --out "$out/paper_speed/compression_dt/free_s2_v0.0016_dt0.5" || true
+"$bin/cylinder_compression" --elements 600 --speed 0.0016 --seed 1 --ends clamped --dt-ratio 0.5 --out "$out/paper_speed/compression_dt/clamped_v0.0016_dt0.5" || true
+# Where the tensile band forms: end groups one and three layers deep (section 1).
+for d in 1 3; do
+  "$bin/cylinder_tension" --elements 1700 --speed 0.05 --seed 1 --end-depth "$d" --out "$out/end_depth/n1700_d$d" || true
+done
+/usr/bin/python3 scripts/band_height.py "$out/end_depth/n1700_d1" "$out/end_depth/n1700_d3" || true
 for ns in 1700:3 5700:5 13000:1 22000:1; do
   log "convergence at 1.6 mm/s: ${ns%:*} elements x ${ns#*:} seeds"
   "$bin/convergence" --sizes "${ns%:*}" --seeds "${ns#*:}" --speed 0.0016 --dt-ratio 0.5 --threads 2 --out "$out/paper_speed/convergence_${ns%:*}" || true
