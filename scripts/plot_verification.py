@@ -153,14 +153,35 @@ def fig_compression_pattern(res, img):
     plt.close(fig)
 
 
+def balanced_work(path):
+    """Work per section (J/m^2) up to the first point past 2 J/m^2 where kinetic + elastic +
+    dissipated departs from it by more than 5% (all of it if never): see energy_check."""
+    area = math.pi * RADIUS ** 2
+    work, u0, s0 = 0.0, 0.0, 0.0
+    for r in csv.DictReader(open(path)):
+        u, st = float(r["displacement_m"]), float(r["stress_Pa"])
+        step = 0.5 * (st + s0) * (u - u0)
+        u0, s0 = u, st
+        held = (float(r["kinetic_J"]) + float(r["elastic_J"]) + float(r["dissipated_J"])) / area
+        if work + step > 2 and abs(held - (work + step)) > 0.05 * (work + step):
+            return work + step
+        work += step
+    return work
+
+
 def fig_convergence(res, img, lines, subs=("convergence", "convergence_5700"),
                     title="Convergence of the tension test, 100 mm/s (paper Fig. 11)",
-                    name="verification_convergence.png", wall_label="wall time per run (s), one thread"):
+                    name="verification_convergence.png", wall_label="wall time per run (s), one thread",
+                    balanced=False):
     rows = []
     for sub in subs:
         p = os.path.join(res, sub, "convergence.csv")
         if os.path.exists(p):
-            rows += list(csv.DictReader(open(p)))
+            for r in csv.DictReader(open(p)):
+                c = os.path.join(res, sub, f"n{r['elements']}_s{r['seed']}", "stress_strain.csv")
+                if balanced and os.path.exists(c):
+                    r["Gf_J_m2"] = str(balanced_work(c))  # the G_f quoted: while the balance holds
+                rows.append(r)
     if not rows:
         lines.append("convergence: not run")
         return
@@ -357,8 +378,9 @@ PAPER_SPEED_CONVERGENCE = tuple(f"paper_speed/convergence_{n}" for n in (1700, 5
 
 def fig_convergence_paper_speed(res, img, lines):
     fig_convergence(res, img, lines, PAPER_SPEED_CONVERGENCE,
-                    "Convergence of the tension test at the paper's 1.6 mm/s, dt = 0.5 dt_crit (paper Fig. 11)",
-                    "verification_convergence_paper_speed.png", "wall time per run (s), two threads")
+                    "Convergence of the tension test at the paper's 1.6 mm/s, dt = 0.5 dt_crit (paper Fig. 11); "
+                    "G_f while the energy balance holds",
+                    "verification_convergence_paper_speed.png", "wall time per run (s), two threads", balanced=True)
 
 
 def main():
