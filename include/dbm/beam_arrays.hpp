@@ -132,8 +132,8 @@ DBM_INLINE void tilt_select(T ax, T ay, T az, const T* ex, const T* ey, const T*
   const bool small = (c > T(0)) & (s2 < T(1e-8));
   const bool reversed = !(s2 > T(0)) & !small;
   const T k_series = T(1) + s2 * (T(1) / T(6) + s2 * (T(3) / T(40)));
-  // 1/s (for k and the cap) and 1/c (for the slopes) from one division, the
-  // divider being what bounds this loop (docs/performance.md).  1/c is only
+  // 1/s (for k and the cap) and 1/c (for the slopes) from one division (a
+  // division is long, on this loop's dependent chain: docs/performance.md).  1/c is only
   // used when the slope is within the cap, s < cap c, which needs c > 1/cap
   // roughly (the axis is a unit vector); below 1e-4 (cap = 1e3) c is replaced
   // by 1, so the product s_safe c_safe never underflows where 1/s would not.
@@ -176,8 +176,8 @@ DBM_INLINE void frame_axes(T w1, T x1, T y1, T z1, T w2, T x2, T y2, T z2, T* a,
 /// normal to e by the minimal rotation a -> e, not normalised (the caller
 /// normalises both ends with one division); returns |w|^2, at least about
 /// 1e-12.  The carried vector is formed times (1 + a.e) > 1e-6, which the
-/// normalisation removes: no division for the coefficient.  (Divisions are
-/// what this loop is most sensitive to, docs/performance.md.)
+/// normalisation removes: no division for the coefficient (a division is long
+/// and sits on the loop's dependent chain, docs/performance.md).
 template <class T>
 DBM_INLINE T transport_select(const T* a, const T* u, const T* e, T* w) {
   const T one_plus_c = T(1) + a[0] * e[0] + a[1] * e[1] + a[2] * e[2];

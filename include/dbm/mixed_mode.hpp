@@ -76,7 +76,7 @@ DBM_INLINE mixed_mode_state<T> mixed_mode(const T& a, const T& b, const T& K_I, 
   const T q = K_hi > T(0) ? q_ratio : T(0);
   m.stiffness = K_hi * sqrt((T(1) + q * q) / n2);
   // One division for the three quotients by denom (in [1, 1 + r^2], never
-  // small): the division is the costly operation of a vectorised beam loop.
+  // small): a division is long and, in a vectorised beam loop, on the chain.
   const T inv_denom = T(1) / denom;
   m.elastic_limit = de_d * sqrt(n2 * inv_denom);
   const T G_dom = G_d * inv_denom;
