@@ -1,4 +1,4 @@
-// Cost of the curvilinear-excess rules (DESIGN.md section 4): ns per
+// Cost of the curvilinear-excess rules (docs/model.md section 3): ns per
 // evaluation of dbm::curvilinear_excess<Rule, T> for every rule, T = float and
 // double.  The error half of the table is bench/curvilinear_accuracy.cpp; both
 // are combined into docs/accuracy-cost.md by scripts/accuracy_cost_curvilinear.py.

@@ -1,4 +1,4 @@
-// Accuracy of the curvilinear-excess rules (DESIGN.md section 4): relative
+// Accuracy of the curvilinear-excess rules (docs/model.md section 3): relative
 // error of dbm::curvilinear_excess<Rule, T> against a high-precision reference,
 // for end slopes from 1e-8 to 1 rad.  The cost half of the table is
 // bench/bench_curvilinear.cpp; scripts/accuracy_cost_curvilinear.py combines

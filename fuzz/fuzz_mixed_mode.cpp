@@ -11,7 +11,7 @@ namespace {
 using dbm_fuzz::between;
 using dbm_fuzz::finite;
 
-/// Reference of eq 11 (with delta~ the norm, DESIGN 6) in long double, whose
+/// Reference of eq 11 (with delta~ the norm, docs/model.md section 5) in long double, whose
 /// range holds the squares of any T: the printed formulas, no normalisation.
 struct reference {
   long double opening, stiffness, elastic_limit, fracture_energy;
@@ -70,7 +70,7 @@ void check_mixed(const dbm::pseudo_mode_constants<T>& c, T K_II, T a, T b) {
   DBM_FUZZ_REQUIRE(m.opening >= std::max(a, b) && m.opening >= T(0), {"opening", m.opening},
                    {"a", a}, {"b", b});
 
-  // The law has no snap-back at any mixity of an accepted beam (DESIGN 7).
+  // The law has no snap-back at any mixity of an accepted beam (docs/model.md section 6).
   const T lambda = dbm::softening_length(m);
   const T u = dbm::ultimate_opening(m);
   DBM_FUZZ_REQUIRE(finite(lambda) && lambda > T(0), {"softening_length", lambda},

@@ -72,8 +72,8 @@ bonds between touching spheres has about 6. Twice as many beams per element make
 lattice stiffer at a given beam section, so thinner beams (lower r_mu) and a lower E_mu
 reach the same macro response. Element radii here are half the mean distance to the
 Voronoi neighbours (`dbm/lattice/specimen.hpp`), close to touching spheres, so r_mu is
-comparable in definition with the paper's. DESIGN 10 expects the calibrated values to differ
-and the macro results to be compared instead.
+comparable in definition with the paper's. As docs/model.md section 10 specifies, the calibrated
+values differ, and the macro results are compared instead.
 
 Regenerate: `cmake --build build --target calibrate && scripts/report_calibration.py build`.
 """

@@ -69,7 +69,7 @@ per unit beam section, split into its tension (I*) and torsion (II*) parts.
 ## Dissipated energy against G~_f: not equal, and why
 
 The energy the beam really dissipates is not G~_f, for two reasons, both exact
-consequences of the model (DESIGN 6, 7):
+consequences of the model (docs/model.md sections 5 and 6):
 
 1. **The cut-off** (eq 4) breaks the beam at 1% of the peak stress and drops the rest
    of the softening tail, `K~ de~ lambda / 100`: in pure tension the beam dissipates

@@ -1,5 +1,5 @@
 // dbm — curvilinear excess L_curve - L of a deformed beam (paper eq 6, 15-16;
-// DESIGN.md section 4).
+// docs/model.md section 3).
 //
 // In the current beam frame (x along the chord, both ends on the axis) each
 // transverse deflection is the cubic Hermite polynomial with zero end

@@ -1,4 +1,4 @@
-// Curvilinear excess (DESIGN 4): rules against independent references, small-slope
+// Curvilinear excess (docs/model.md section 3): rules against independent references, small-slope
 // accuracy (no cancellation), positivity, symmetry, and the S/C shape values.
 #include <dbm/curvilinear.hpp>
 #ifdef DBM_TEST_HAVE_GSL

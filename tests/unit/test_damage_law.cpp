@@ -1,4 +1,4 @@
-// Damage law (DESIGN 7): energy identity, invariants over random histories in
+// Damage law (docs/model.md section 6): energy identity, invariants over random histories in
 // three regimes, irreversibility, cut-off, snap-back bound, and the tangent
 // through an autodiff scalar.
 #include <dbm/curvilinear.hpp>

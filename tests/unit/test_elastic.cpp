@@ -1,4 +1,4 @@
-// Static elastic response and calibration (DESIGN 9, paper 3.1).
+// Static elastic response and calibration (docs/model.md section 8.5, paper 3.1).
 #include <dbm/lattice/elastic.hpp>
 #include <dbm/lattice/integrator.hpp>
 

@@ -1,4 +1,4 @@
-// The reference lattice integrator (DESIGN 9): rigid motion, energy
+// The reference lattice integrator (docs/model.md section 8): rigid motion, energy
 // conservation and balance, time-step limits, boundary conditions, damping,
 // planar scenes, determinism across thread counts, bad input.
 #include <dbm/lattice/integrator.hpp>

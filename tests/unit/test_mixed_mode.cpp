@@ -1,4 +1,4 @@
-// Mixed-mode projection (DESIGN 6): against the quadratic initiation criterion
+// Mixed-mode projection (docs/model.md section 5): against the quadratic initiation criterion
 // (eq 2) and the printed beta form, exact pure-mode limits, homogeneity for tiny
 // and huge magnitudes, and the energy bounds of paper 2.6.
 #include <dbm/mixed_mode.hpp>

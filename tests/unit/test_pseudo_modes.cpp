@@ -1,4 +1,4 @@
-// Pseudo modes (DESIGN 5): constants of eq 5-9, the Macaulay bracket, the weights
+// Pseudo modes (docs/model.md section 4): constants of eq 5-9, the Macaulay bracket, the weights
 // of eq 10 and their guards, unit invariance of the whole chain, and bad input.
 #include <dbm/closure.hpp>
 #include <dbm/damage_law.hpp>

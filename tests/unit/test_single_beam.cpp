@@ -75,7 +75,8 @@ TEST_CASE_TEMPLATE("single beam: dissipated energy against the law's prediction"
   // Pure tension: the beam's stiffness is the law's.
   const auto I = dbm::verify::run_single_beam<T>(s, 0.0);
   DBM_CHECK_CLOSE(I.W_dissipated, kept_I * G_I, 1e-4, 0);
-  // Pure torsion: the beam's torsional stiffness per area is K_torsion / 4 (DESIGN 6).
+  // Pure torsion: the beam's torsional stiffness per area is K_torsion / 4
+  // (docs/model.md section 5).
   const auto II = dbm::verify::run_single_beam<T>(s, std::numeric_limits<double>::infinity());
   DBM_CHECK_CLOSE(II.W_dissipated, 0.25 * kept_II * G_II, 1e-4, 0);
 }

@@ -1,4 +1,4 @@
-// Specimen builder (DESIGN 9; paper 2.1, 3.2, 4): cell volumes against the
+// Specimen builder (docs/model.md section 8.3; paper 2.1, 3.2, 4): cell volumes against the
 // shapes' volumes, minimum distance, points inside the shape and outside the
 // notches, no beam across a notch, element and beam properties recomputed from
 // their definitions, Morton order, coordination, reproducibility, input errors.

@@ -1,5 +1,5 @@
 // dbm — static small-strain response of a lattice, and the elastic calibration
-// of the micro parameters (DESIGN.md section 9; paper 3.1, Table 3).
+// of the micro parameters (docs/model.md section 8.5; paper 3.1, Table 3).
 //
 // The linear stiffness of every beam is the finite-difference derivative of the
 // same per-beam kernel the dynamic runs use (update_beam with the elastic

@@ -1,5 +1,5 @@
 // dbm — output of a lattice run: VTK XML PolyData for ParaView, a .pvd time
-// series, CSV curves (DESIGN.md section 9, "Output").  Standard library only.
+// series, CSV curves (docs/model.md section 9, "Output").  Standard library only.
 //
 // Two promises, for every writer here:
 //   - no half-written file: a .vtp or .pvd is written to `path + ".tmp"` and
