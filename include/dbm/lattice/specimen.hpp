@@ -82,6 +82,19 @@
 //   whose cells are prisms). Mass m = density * V.
 // * Beam length: the distance between the two centres; beam radius
 //   r_mu * (R_i + R_j) / 2.
+// * Small faces (option drop_faces = theta, default 0): with theta > 0 the beams
+//   of the faces below theta x the mean face (the mean over every face shared by
+//   two elements) are not made. Everything else is the lattice of theta = 0: the
+//   element radii still come from every Voronoi neighbour, so the kept beams and
+//   the elements are bit-identical to the full lattice's. An element left with no
+//   beam is refused (parameter_error naming drop_faces).
+// * Fracture-energy scaling (option fracture_energy): recorded in the specimen,
+//   applied by whoever turns the beams into damage parameters, with
+//   fracture_energy_factor() (the kernel itself applies eq 8).
+// * Diagnostics (diagnose()): coordination, distributions of
+//   q = pi r^2 / A_voronoi, L0 / d and of the faces, the small faces, and the
+//   plane sums S of a flat mode-I crack through the middle of the specimen under
+//   both scalings (plane_sum); docs/lattice.md gives them for the cylinder.
 #pragma once
 
 #include <dbm/error.hpp>
@@ -127,6 +140,25 @@ struct plate {
   std::vector<notch> notches;
 };
 
+/// How a beam's mode I* fracture energy G_f,I* follows from the material's G_f,I.
+/// The beam kernel applies eq 8, G_f,I* = (A / A_voronoi) G_f,I with A = pi r^2
+/// (dbm/pseudo_modes.hpp); the other scaling is obtained by giving each beam its
+/// own material G_f,I, fracture_energy_factor() times the material's, through the
+/// integrator's per-beam parameters (beam_damage_map).
+enum class energy_scaling {
+  /// Paper eq 8: G_f,I* = (A / A_voronoi) G_f,I, so that a beam broken in mode I*
+  /// dissipates A G_f,I* = (A^2 / A_voronoi) G_f,I (factor 1).
+  eq8,
+  /// G_f,I* = (A_voronoi / A) G_f,I: a beam broken in mode I* dissipates
+  /// A_voronoi G_f,I, the material's energy over its Voronoi face (factor
+  /// (A_voronoi / A)^2).
+  voronoi_face
+};
+
+inline const char* to_string(energy_scaling e) {
+  return e == energy_scaling::eq8 ? "eq8" : "voronoi_face";
+}
+
 struct specimen_options {
   std::uint64_t seed = 1;
   /// Target element count, placed exactly (or the build fails).
@@ -137,6 +169,14 @@ struct specimen_options {
   double r_mu = 0.6;
   /// kg/m^3 (mass = density * cell volume).
   double density = 2400;
+  /// No beam on a Voronoi face smaller than drop_faces x the mean face (the mean
+  /// over every face shared by two elements), in [0, 1); 0 (default) bonds every
+  /// face. The element radii, masses and the kept beams are those of the full
+  /// lattice: only the beams of the small faces go.
+  double drop_faces = 0;
+  /// The scaling the specimen's beams are meant to use; recorded in the specimen
+  /// for fracture_energy_factor(), it does not change the lattice.
+  energy_scaling fracture_energy = energy_scaling::eq8;
 };
 
 /// A beam between elements i < j: the shared Voronoi face's area, the beam's radius
@@ -159,6 +199,13 @@ struct specimen {
   /// to z, notches not subtracted).
   double section_area = 0;
   double min_distance = 0;
+  /// Mean A_voronoi over every face shared by two elements (beams of dropped faces
+  /// included; 0 when the specimen was not built here).
+  double mean_face = 0;
+  int dropped_faces = 0;     ///< beams not made: faces below drop_faces x mean_face
+  double drop_faces = 0;     ///< the option it was built with
+  energy_scaling fracture_energy = energy_scaling::eq8;  ///< the option it was built with
+  std::vector<notch> notches;  ///< the plate's notches (empty otherwise)
 
   int element_count() const { return static_cast<int>(position.size()); }
   int beam_count() const { return static_cast<int>(beams.size()); }
@@ -547,6 +594,12 @@ inline void validate_options(const specimen_options& o) {
   require_positive("min_distance_factor", o.min_distance_factor);
   require_positive("r_mu", o.r_mu);
   require_positive("density", o.density);
+  if (!(o.drop_faces >= 0 && o.drop_faces < 1))
+    throw parameter_error("drop_faces", o.drop_faces, "[0, 1)",
+                          "is not a fraction of the mean Voronoi face below 1");
+  if (o.fracture_energy != energy_scaling::eq8 && o.fracture_energy != energy_scaling::voronoi_face)
+    throw parameter_error("fracture_energy", static_cast<double>(static_cast<int>(o.fracture_energy)),
+                          "energy_scaling::eq8 or energy_scaling::voronoi_face");
 }
 
 /// Everything after the shape: points, order, cells, beams, element properties.
@@ -583,6 +636,9 @@ inline specimen build(const region& r, const specimen_options& o) {
   s.planar = r.dim == 2;
   s.bounds = Eigen::AlignedBox3d(r.lo, r.hi);
   s.min_distance = d;
+  s.drop_faces = o.drop_faces;
+  s.fracture_energy = o.fracture_energy;
+  s.notches = r.notches;
   s.position.resize(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k)
     s.position[static_cast<std::size_t>(k)] = pts.material[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
@@ -631,15 +687,19 @@ inline specimen build(const region& r, const specimen_options& o) {
     s.beams.push_back(beam_site{a, b, area, 0.0, (pb - pa).norm()});
   }
 
-  // Element radius, mass, inertia.
+  // Element radius (from every Voronoi neighbour, dropped faces included), mass,
+  // inertia.
   std::vector<double> sum(static_cast<std::size_t>(n), 0.0);
   std::vector<int> count(static_cast<std::size_t>(n), 0);
+  double face_sum = 0;
   for (const beam_site& bs : s.beams) {
     sum[static_cast<std::size_t>(bs.i)] += bs.length;
     sum[static_cast<std::size_t>(bs.j)] += bs.length;
     ++count[static_cast<std::size_t>(bs.i)];
     ++count[static_cast<std::size_t>(bs.j)];
+    face_sum += bs.A_voronoi;
   }
+  if (!s.beams.empty()) s.mean_face = face_sum / static_cast<double>(s.beams.size());
   const double pi = 3.141592653589793238462643383279502884;
   s.radius.resize(static_cast<std::size_t>(n));
   s.mass.resize(static_cast<std::size_t>(n));
@@ -662,6 +722,31 @@ inline specimen build(const region& r, const specimen_options& o) {
   }
   for (beam_site& bs : s.beams)
     bs.radius = o.r_mu * 0.5 * (s.radius[static_cast<std::size_t>(bs.i)] + s.radius[static_cast<std::size_t>(bs.j)]);
+
+  // Drop the beams of the small faces (the kept beams keep their bits).
+  if (o.drop_faces > 0) {
+    const double below = o.drop_faces * s.mean_face;
+    std::vector<int> kept(static_cast<std::size_t>(n), 0);
+    std::size_t w = 0;
+    for (std::size_t k = 0; k < s.beams.size(); ++k) {
+      const beam_site& bs = s.beams[k];
+      if (bs.A_voronoi < below) continue;
+      ++kept[static_cast<std::size_t>(bs.i)];
+      ++kept[static_cast<std::size_t>(bs.j)];
+      s.beams[w++] = bs;
+    }
+    s.dropped_faces = static_cast<int>(s.beams.size() - w);
+    s.beams.resize(w);
+    for (int k = 0; k < n; ++k)
+      if (kept[static_cast<std::size_t>(k)] == 0) {
+        std::ostringstream why;
+        why << "leaves element " << k << " without any beam (all its "
+            << count[static_cast<std::size_t>(k)] << " faces are below "
+            << format_number(below) << " m^2)";
+        throw parameter_error("drop_faces", o.drop_faces, "a fraction that leaves every element a beam",
+                              why.str());
+      }
+  }
   return s;
 }
 
@@ -747,6 +832,301 @@ inline specimen build_specimen(const plate& p, const specimen_options& o) {
   specimen s = detail::build(r, o);
   s.section_area = p.thickness * p.width;
   return s;
+}
+
+// ---- fracture-energy scaling ---------------------------------------------------
+
+/// The factor by which the material's G_f,I is multiplied for beam b so that the
+/// kernel's eq 8, G_f,I* = (A / A_voronoi) x (factor G_f,I), gives the scaling e:
+/// 1 for eq8, (A_voronoi / A)^2 for voronoi_face (A = pi r^2). Pass the product
+/// as that beam's G_f,I (integrator's beam_damage_map); the snap-back check then
+/// applies to the beam's own energy.
+inline double fracture_energy_factor(const beam_site& b, energy_scaling e) {
+  if (e == energy_scaling::eq8) return 1.0;
+  const double A = 3.141592653589793238462643383279502884 * b.radius * b.radius;
+  const double ratio = b.A_voronoi / A;
+  return ratio * ratio;
+}
+
+/// The same with the scaling the specimen was built with.
+inline double fracture_energy_factor(const specimen& s, int beam) {
+  return fracture_energy_factor(s.beams.at(static_cast<std::size_t>(beam)), s.fracture_energy);
+}
+
+// ---- diagnostics ----------------------------------------------------------------
+
+/// Summary of a distribution: quantiles by linear interpolation between the
+/// sorted values (value at rank h = (n - 1) p, numpy's default).
+struct distribution {
+  std::size_t count = 0;
+  double min = 0, mean = 0, median = 0, p90 = 0, p99 = 0, max = 0;
+};
+
+/// How many faces are smaller than fraction x the mean face, and their share of
+/// the beams.
+struct small_faces {
+  double fraction = 0;
+  int count = 0;
+  double share = 0;
+};
+
+/// How many beams have q = A / A_voronoi above a threshold, and their share.
+struct q_above {
+  double threshold = 0;
+  int count = 0;
+  double share = 0;
+};
+
+/// The beams crossing a plane normal to one axis through the middle of the
+/// specimen's bounds (element centres on either side), restricted to the faces
+/// of at least min_face_fraction x the mean face. A_section is the material's
+/// area on that plane. For a flat mode I* crack on the plane (each crossing beam
+/// broken in mode I*, nothing else):
+///   S_eq8          = sum A^2 / A_voronoi / A_section: dissipated / (A_section G_f,I)
+///                    with eq 8 (each beam dissipates A G_f,I* = (A^2 / A_voronoi) G_f,I);
+///   S_voronoi_face = sum A_voronoi / A_section: the same ratio with the
+///                    voronoi_face scaling (each beam dissipates A_voronoi G_f,I);
+///                    the area of the crossing faces over the section (>= 1 for a
+///                    complete lattice: the faces separate the two sides).
+///   projected      = sum A_voronoi |n . axis| / A_section, n the beam's direction
+///                    (the faces' normal): 1 when the crossing faces form a surface
+///                    over the section that no line along the axis meets twice;
+///                    below 1 where faces were dropped.
+///   beam_section   = sum A / A_section: the beams' own section per unit area.
+/// The sum over a single plane of S_eq8 with every face is set by the few
+/// faces far below the mean that the plane happens to cut (q up to 1e9); the
+/// averages over every plane normal to the axis do not depend on where it is:
+///   S_eq8_averaged = sum over all beams of (A^2 / A_voronoi) |dx_axis| / V, V the
+///                    cells' volume: the mean over the planes of the dissipated
+///                    energy, per unit of the mean section and of G_f,I (for a
+///                    prism, or the cylinder along z, the mean of S_eq8 over the
+///                    planes from one end to the other);
+///   S_voronoi_face_averaged = the same with A_voronoi.
+struct plane_sum {
+  int axis = 0;  ///< 0 x, 1 y, 2 z
+  double position = 0, A_section = 0, min_face_fraction = 0;
+  int beams = 0;
+  double S_eq8 = 0, S_voronoi_face = 0, projected = 0, beam_section = 0;
+  double S_eq8_averaged = 0, S_voronoi_face_averaged = 0;
+};
+
+struct diagnostics_options {
+  std::vector<double> face_fractions{0.01, 0.05, 0.2};   ///< small_faces below these x mean face
+  std::vector<double> q_thresholds{1, 10, 1e4};          ///< q_above these
+  std::vector<double> plane_face_fractions{0, 0.05, 0.2};  ///< plane sums over faces >= these x mean
+};
+
+struct lattice_diagnostics {
+  int elements = 0, beams = 0;
+  double mean_coordination = 0;   ///< 2 beams / elements
+  int min_coordination = 0, max_coordination = 0;
+  double min_distance = 0;        ///< d, the builder's minimum distance
+  /// The mean face the fractions refer to: specimen::mean_face (every face,
+  /// dropped ones included) when set, else the mean A_voronoi of the beams.
+  double mean_face = 0;
+  distribution q;            ///< A / A_voronoi, A = pi r^2
+  distribution length_ratio; ///< L0 / d
+  distribution face_ratio;   ///< A_voronoi / mean_face
+  std::vector<small_faces> small;
+  std::vector<q_above> large_q;
+  std::vector<plane_sum> planes;  ///< per axis x, y, z, per plane_face_fraction
+};
+
+namespace detail {
+
+inline distribution summarise(std::vector<double> v) {
+  distribution d;
+  d.count = v.size();
+  if (v.empty()) return d;
+  std::sort(v.begin(), v.end());
+  const auto at = [&](double p) {
+    const double h = (static_cast<double>(v.size()) - 1) * p;
+    const std::size_t k = static_cast<std::size_t>(std::floor(h));
+    if (k + 1 >= v.size()) return v.back();
+    return v[k] + (h - static_cast<double>(k)) * (v[k + 1] - v[k]);
+  };
+  double sum = 0;
+  for (double x : v) sum += x;
+  d.min = v.front();
+  d.max = v.back();
+  d.mean = sum / static_cast<double>(v.size());
+  d.median = at(0.5);
+  d.p90 = at(0.9);
+  d.p99 = at(0.99);
+  return d;
+}
+
+/// Length of [lo, hi] covered by the union of the intervals.
+inline double covered_length(std::vector<std::pair<double, double>> iv, double lo, double hi) {
+  for (auto& x : iv) x = {std::max(x.first, lo), std::min(x.second, hi)};
+  std::sort(iv.begin(), iv.end());
+  double total = 0, end = lo;
+  for (const auto& x : iv) {
+    if (!(x.second > x.first)) continue;
+    const double a = std::max(x.first, end);
+    if (x.second > a) total += x.second - a;
+    end = std::max(end, x.second);
+  }
+  return total;
+}
+
+}  // namespace detail
+
+/// Area of material on the plane normal to axis (0 x, 1 y, 2 z) through the middle
+/// of the specimen's bounds. Cylinder (axis z, radius and length from the
+/// bounds): pi R^2 normal to z, 2 R L normal to x or y (the 1024-gon's 3e-6
+/// neglected). Prism: the product of the two other extents. Plate: thickness x
+/// the plate's extent on the plane less the notches the plane cuts (normal to x,
+/// the plate's area less its notches: no beam crosses that plane).
+inline double mid_plane_area(const specimen& s, int axis) {
+  if (axis < 0 || axis > 2) throw parameter_error("axis", axis, "0, 1 or 2");
+  const Eigen::Vector3d e = s.bounds.sizes(), c = s.bounds.center();
+  const double pi = 3.141592653589793238462643383279502884;
+  switch (s.shape) {
+    case specimen::kind::cylinder: {
+      const double R = 0.5 * e.x();
+      return axis == 2 ? pi * R * R : 2 * R * e.z();
+    }
+    case specimen::kind::prism:
+      return axis == 0 ? e.y() * e.z() : axis == 1 ? e.x() * e.z() : e.x() * e.y();
+    case specimen::kind::plate:
+    default: {
+      const Eigen::Vector3d lo = s.bounds.min(), hi = s.bounds.max();
+      std::vector<std::pair<double, double>> cut;
+      if (axis == 0) {
+        // The plate's area in the y-z plane less the notches (cells of a grid).
+        std::vector<double> ys{lo.y(), hi.y()}, zs{lo.z(), hi.z()};
+        for (const notch& n : s.notches) {
+          ys.insert(ys.end(), {n.y_min, n.y_max});
+          zs.insert(zs.end(), {n.z_min, n.z_max});
+        }
+        std::sort(ys.begin(), ys.end());
+        std::sort(zs.begin(), zs.end());
+        double notched = 0;
+        for (std::size_t a = 0; a + 1 < ys.size(); ++a)
+          for (std::size_t b = 0; b + 1 < zs.size(); ++b) {
+            const double ym = 0.5 * (ys[a] + ys[a + 1]), zm = 0.5 * (zs[b] + zs[b + 1]);
+            for (const notch& n : s.notches)
+              if (ym >= n.y_min && ym <= n.y_max && zm >= n.z_min && zm <= n.z_max) {
+                notched += (ys[a + 1] - ys[a]) * (zs[b + 1] - zs[b]);
+                break;
+              }
+          }
+        return e.y() * e.z() - notched;
+      }
+      for (const notch& n : s.notches) {
+        if (axis == 1 && c.y() >= n.y_min && c.y() <= n.y_max) cut.push_back({n.z_min, n.z_max});
+        if (axis == 2 && c.z() >= n.z_min && c.z() <= n.z_max) cut.push_back({n.y_min, n.y_max});
+      }
+      const double along = axis == 1 ? e.z() : e.y();
+      const double l0 = axis == 1 ? lo.z() : lo.y(), l1 = axis == 1 ? hi.z() : hi.y();
+      return e.x() * (along - detail::covered_length(cut, l0, l1));
+    }
+  }
+}
+
+/// Diagnostics of a lattice: coordination, distributions of q = A / A_voronoi,
+/// L0 / d and A_voronoi / mean face, the small faces, and the plane sums S
+/// (plane_sum) through the middle of the specimen normal to each axis. Throws
+/// parameter_error for a specimen without elements or beams, a non-positive
+/// min_distance or total cell volume, or a beam of non-positive face, radius or length, and for
+/// negative or non-finite fractions or thresholds.
+inline lattice_diagnostics diagnose(const specimen& s, const diagnostics_options& o = {}) {
+  const int n = s.element_count();
+  if (n < 1) throw parameter_error("elements", n, ">= 1", "leaves nothing to diagnose");
+  if (s.beams.empty()) throw parameter_error("beams", 0, ">= 1", "leaves nothing to diagnose");
+  dbm::detail::require_positive("min_distance", s.min_distance);
+  for (double f : o.face_fractions) dbm::detail::require_non_negative("face_fractions", f);
+  for (double f : o.plane_face_fractions) dbm::detail::require_non_negative("plane_face_fractions", f);
+  for (double t : o.q_thresholds) dbm::detail::require_positive("q_thresholds", t);
+  const double pi = 3.141592653589793238462643383279502884;
+
+  lattice_diagnostics g;
+  g.elements = n;
+  g.beams = s.beam_count();
+  g.mean_coordination = s.mean_coordination();
+  g.min_distance = s.min_distance;
+  std::vector<int> degree(static_cast<std::size_t>(n), 0);
+  std::vector<double> q, lr, fr;
+  q.reserve(s.beams.size());
+  lr.reserve(s.beams.size());
+  double face_sum = 0;
+  for (const beam_site& b : s.beams) {
+    if (b.i < 0 || b.j < 0 || b.i >= n || b.j >= n || b.i == b.j)
+      throw parameter_error("beam element index", std::max(b.i, b.j),
+                            "distinct indices in [0, " + std::to_string(n - 1) + "]");
+    dbm::detail::require_positive("A_voronoi", b.A_voronoi);
+    dbm::detail::require_positive("radius", b.radius);
+    dbm::detail::require_positive("length", b.length);
+    ++degree[static_cast<std::size_t>(b.i)];
+    ++degree[static_cast<std::size_t>(b.j)];
+    q.push_back(pi * b.radius * b.radius / b.A_voronoi);
+    lr.push_back(b.length / s.min_distance);
+    face_sum += b.A_voronoi;
+  }
+  g.min_coordination = *std::min_element(degree.begin(), degree.end());
+  g.max_coordination = *std::max_element(degree.begin(), degree.end());
+  g.mean_face = s.mean_face > 0 ? s.mean_face : face_sum / static_cast<double>(s.beams.size());
+  fr.reserve(s.beams.size());
+  for (const beam_site& b : s.beams) fr.push_back(b.A_voronoi / g.mean_face);
+  const double nb = static_cast<double>(s.beams.size());
+  for (double f : o.face_fractions) {
+    small_faces sf;
+    sf.fraction = f;
+    for (double x : fr) sf.count += x < f ? 1 : 0;
+    sf.share = sf.count / nb;
+    g.small.push_back(sf);
+  }
+  for (double t : o.q_thresholds) {
+    q_above a;
+    a.threshold = t;
+    for (double x : q) a.count += x > t ? 1 : 0;
+    a.share = a.count / nb;
+    g.large_q.push_back(a);
+  }
+  double volume = 0;
+  for (double v : s.volume) volume += v;
+  dbm::detail::require_positive("volume", volume);
+  for (int axis = 0; axis < 3; ++axis) {
+    const double c = s.bounds.center()[axis];
+    const double A_section = mid_plane_area(s, axis);
+    for (double f : o.plane_face_fractions) {
+      plane_sum p;
+      p.axis = axis;
+      p.position = c;
+      p.A_section = A_section;
+      p.min_face_fraction = f;
+      for (const beam_site& b : s.beams) {
+        const double xi = s.position[static_cast<std::size_t>(b.i)][axis];
+        const double xj = s.position[static_cast<std::size_t>(b.j)][axis];
+        if (b.A_voronoi < f * g.mean_face) continue;
+        const double A = pi * b.radius * b.radius;
+        p.S_eq8_averaged += A * A / b.A_voronoi * std::fabs(xj - xi);
+        p.S_voronoi_face_averaged += b.A_voronoi * std::fabs(xj - xi);
+        if ((xi < c) == (xj < c)) continue;
+        const double cosine = std::fabs(xj - xi) /
+                              (s.position[static_cast<std::size_t>(b.j)] - s.position[static_cast<std::size_t>(b.i)]).norm();
+        ++p.beams;
+        p.S_eq8 += A * A / b.A_voronoi;
+        p.S_voronoi_face += b.A_voronoi;
+        p.projected += b.A_voronoi * cosine;
+        p.beam_section += A;
+      }
+      p.S_eq8_averaged /= volume;
+      p.S_voronoi_face_averaged /= volume;
+      if (A_section > 0) {
+        p.S_eq8 /= A_section;
+        p.S_voronoi_face /= A_section;
+        p.projected /= A_section;
+        p.beam_section /= A_section;
+      }
+      g.planes.push_back(p);
+    }
+  }
+  g.q = detail::summarise(std::move(q));
+  g.length_ratio = detail::summarise(std::move(lr));
+  g.face_ratio = detail::summarise(std::move(fr));
+  return g;
 }
 
 }  // namespace dbm::lattice
