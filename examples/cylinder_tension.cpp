@@ -3,11 +3,13 @@
 //
 //   cylinder_tension [--speed V] [--E-mu PA] [--r-mu R] [--Gf J/m2] [--eps-e E] [--alpha A]
 //                    [--dt-ratio R] [--damping C] [--max-strain S] [--checkpoint-every K]
-//                    [common options]
+//                    [--drop-faces THETA] [common options]
 //
 // Set-up and measurements: examples/common/cylinder_test.hpp (free ends moving at
-// +-V/2).  The run stops when the stress has fallen below 1% of its peak past
-// twice the peak strain (or at --max-strain).  Writes DIR/stress_strain.csv,
+// +-V/2); --drop-faces THETA: no beam on the Voronoi faces below THETA x the
+// mean face (dbm::lattice::specimen_options::drop_faces).  The run stops when
+// the stress has fallen below 1% of its peak past twice the peak strain (or at
+// --max-strain).  Writes DIR/stress_strain.csv,
 // DIR/summary.json (peak_stress_Pa, Gf_J_m2 = area under the stress-displacement
 // curve), the damage of every beam at four instants past the peak (Fig. 8 a-d:
 // DIR/damage_<k>.csv and DIR/vtk/damage_<k>_*.vtp), and with --vtk-every K a VTK
@@ -21,7 +23,8 @@
 namespace {
 
 template <class Model, class T = double>
-int run(const dbm::examples::common_options& opt, dbm::examples::cylinder_test_options o) {
+int run(const dbm::examples::common_options& opt, dbm::examples::cylinder_test_options o,
+        const dbm::examples::lattice_cli_options& l) {
   namespace ex = dbm::examples;
   ex::summary sum;
   sum.set_options(opt);
@@ -32,10 +35,13 @@ int run(const dbm::examples::common_options& opt, dbm::examples::cylinder_test_o
     std::filesystem::create_directories(opt.out);
     o.checkpoint_path = opt.out + "/checkpoint.bin";  // the last finite state: a NaN's error names it
   }
-  const auto s = ex::build_cylinder(o);
+  const auto s = ex::build_cylinder(o, l);
   ex::file_observer files(opt.out, opt.vtk_every);
   std::printf("cylinder R 35 mm x 70 mm: %d elements, %d beams (coordination %.2f)\n", s.element_count(),
               s.beam_count(), s.mean_coordination());
+  if (s.dropped_faces > 0)
+    std::printf("drop_faces %g: %d beams of faces below %.4g m^2 not made\n", s.drop_faces, s.dropped_faces,
+                s.drop_faces * s.mean_face);
   std::printf("E_mu = %.4g Pa, r_mu = %.4g, nu_mu = %.3g; G_f,I = %g J/m^2, eps_e,I = %g, alpha = %g; "
               "speed %g m/s\n", o.E_mu, o.r_mu, o.nu_mu, o.G_f, o.eps_e, o.alpha, o.speed);
   const auto r = ex::run_cylinder_test<Model, ex::file_observer&, T>(o, s, files);
@@ -46,6 +52,7 @@ int run(const dbm::examples::common_options& opt, dbm::examples::cylinder_test_o
               "%.1f s\n", r.peak_stress, r.peak_strain, r.Gf, r.completed ? "complete failure" : "NOT failed",
               r.steps, r.curve.empty() ? 0 : r.curve.back().broken, r.wall_s);
   ex::set_cylinder_summary(sum, o, r);
+  ex::set_lattice_summary(sum, s);
   sum.set("failed", r.completed).set("damping", o.damping);
   std::printf("wrote %s/stress_strain.csv and %s\n", opt.out.c_str(), sum.write(opt.out).c_str());
   return r.completed ? 0 : 2;
@@ -60,6 +67,8 @@ int main(int argc, char** argv) {
                                     "600 elements at 50 mm/s: about 20 s");
   dbm::examples::cylinder_test_options o;
   dbm::examples::add_cylinder_options(app, o);
+  dbm::examples::lattice_cli_options lattice;
+  dbm::examples::add_lattice_options(app, lattice);
   app.add_option("--damping", o.damping, "local numerical damping in [0, 1) (0: off)")->capture_default_str();
   app.add_option("--checkpoint-every", o.checkpoint_every, "write DIR/checkpoint.bin every K steps")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
@@ -76,13 +85,13 @@ int main(int argc, char** argv) {
     namespace cv = dbm::curvilinear;
     if (rule != "second_order" || precision != "double") {
       if (o.damping > 0) throw dbm::parameter_error("damping", o.damping, "0 with --rule or --precision");
-      if (precision == "float") return run<dbm::model<>, float>(opt, o);
-      if (rule == "gl2") return run<dbm::model<fx::all, cv::gauss_legendre<2>>>(opt, o);
-      if (rule == "gl3") return run<dbm::model<fx::all, cv::gauss_legendre<3>>>(opt, o);
-      return run<dbm::model<fx::all, cv::gauss_legendre<5>>>(opt, o);
+      if (precision == "float") return run<dbm::model<>, float>(opt, o, lattice);
+      if (rule == "gl2") return run<dbm::model<fx::all, cv::gauss_legendre<2>>>(opt, o, lattice);
+      if (rule == "gl3") return run<dbm::model<fx::all, cv::gauss_legendre<3>>>(opt, o, lattice);
+      return run<dbm::model<fx::all, cv::gauss_legendre<5>>>(opt, o, lattice);
     }
-    return o.damping > 0 ? run<dbm::model<dbm::effect::all | dbm::effect::damping>>(opt, o)
-                         : run<dbm::model<>>(opt, o);
+    return o.damping > 0 ? run<dbm::model<dbm::effect::all | dbm::effect::damping>>(opt, o, lattice)
+                         : run<dbm::model<>>(opt, o, lattice);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cylinder_tension: %s\n", e.what());
     return 1;

@@ -28,6 +28,33 @@ inline void add_cylinder_options(CLI::App& app, cylinder_test_options& o) {
       ->capture_default_str()->check(CLI::Range(0.5, 10.0));
 }
 
+/// Options of the Voronoi lattice beyond cylinder_test_options (dbm/lattice/specimen.hpp).
+struct lattice_cli_options {
+  double drop_faces = 0;  ///< no beam on faces below this fraction of the mean face, in [0, 1)
+};
+
+inline void add_lattice_options(CLI::App& app, lattice_cli_options& l) {
+  app.add_option("--drop-faces", l.drop_faces,
+                 "no beam on Voronoi faces below THETA x the mean face, THETA in [0, 1) (0: every face)")
+      ->capture_default_str();
+}
+
+/// The specimen of a test (build_cylinder) with the lattice options.
+inline lattice::specimen build_cylinder(const cylinder_test_options& o, const lattice_cli_options& l) {
+  lattice::specimen_options so;
+  so.seed = o.seed;
+  so.elements = o.elements;
+  so.r_mu = o.r_mu;
+  so.drop_faces = l.drop_faces;
+  return lattice::build_specimen(lattice::cylinder{o.radius, o.length}, so);
+}
+
+/// What the lattice options made of the specimen, in summary.json.
+inline void set_lattice_summary(summary& sum, const lattice::specimen& s) {
+  sum.set("drop_faces", s.drop_faces).set("dropped_faces", s.dropped_faces);
+  sum.set("mean_face_m2", s.mean_face).set("energy_scaling", lattice::to_string(s.fracture_energy));
+}
+
 /// What every cylinder test records in summary.json.
 inline void set_cylinder_summary(summary& sum, const cylinder_test_options& o, const cylinder_test_result& r) {
   sum.set("elements", r.elements).set("beams", r.beams).set("steps", r.steps);
