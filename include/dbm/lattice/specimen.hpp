@@ -1,4 +1,4 @@
-// dbm — specimen builder of the reference lattice (DESIGN 9; paper 2.1, 3.2, 4).
+// dbm — specimen builder of the reference lattice (docs/model.md section 8.3; paper 2.1, 3.2, 4).
 //
 // Builds the discrete elements and beam sites of a cylinder, a prism or a 2D
 // notched plate: seeded random points with a minimum distance, Voronoi cells
