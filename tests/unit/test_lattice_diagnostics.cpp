@@ -308,6 +308,24 @@ TEST_CASE("bad options and bad lattices are refused with the parameter named") {
     CHECK(rejected([&] { build_specimen(paper_cylinder, with(200, 1, theta)); }, &message) == "drop_faces");
     CHECK(message.find("[0, 1)") != std::string::npos);
   }
+  // An element all of whose faces are small: corner cells of a 2D plate have two or
+  // three faces. At theta 0.9, 15 of the seeds 1 to 60 leave one without a beam.
+  {
+    int refused = 0;
+    std::string message;
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      const plate square{0.1, 0.1, 0.015, {}};
+      CHECK(rejected([&] { build_specimen(square, with(100, seed)); }).empty());
+      const std::string name = rejected([&] { build_specimen(square, with(100, seed, 0.9)); }, &message);
+      if (!name.empty()) {
+        CHECK(name == "drop_faces");
+        CAPTURE(message);
+        CHECK(message.find("without any beam") != std::string::npos);
+        ++refused;
+      }
+    }
+    CHECK(refused >= 1);
+  }
   specimen_options bad = with(200);
   bad.fracture_energy = static_cast<energy_scaling>(7);
   CHECK(rejected([&] { build_specimen(paper_cylinder, bad); }) == "fracture_energy");
