@@ -889,9 +889,12 @@ struct q_above {
 ///                    the area of the crossing faces over the section (>= 1 for a
 ///                    complete lattice: the faces separate the two sides).
 ///   projected      = sum A_voronoi |n . axis| / A_section, n the beam's direction
-///                    (the faces' normal): 1 when the crossing faces form a surface
-///                    over the section that no line along the axis meets twice;
-///                    below 1 where faces were dropped.
+///                    (the faces' normal, which points to the far side for every
+///                    crossing face): the crossing faces close the union of the
+///                    cells on one side, so by the divergence theorem this is 1 for
+///                    a complete lattice of a prism, the 1024-gon's area over the
+///                    circle's (1 + 3.1e-6) for the cylinder normal to its axis, and
+///                    below 1 by the faces dropped.
 ///   beam_section   = sum A / A_section: the beams' own section per unit area.
 /// The sum over a single plane of S_eq8 with every face is set by the few
 /// faces far below the mean that the plane happens to cut (q up to 1e9); the
