@@ -92,8 +92,9 @@ void BM_lattice(benchmark::State& state) {
   set_threads(2);
 }
 
-// The baseline: elastic Euler-Bernoulli beams written out by hand over the
-// same arrays (the frame helpers of beam_arrays.hpp, no model, no effects).
+// The baseline: elastic Euler-Bernoulli beams from the kernel's stages called
+// directly over the same arrays (kinematics, undamaged forces, world loads;
+// no beam_step, no model): what update_beams<model<none>> must cost at most.
 template <class T>
 void plain_elastic_loop(dbm::beam_arrays<T>& b, const T* X, const T* Q, dbm::beam_load_arrays<T>& out) {
   namespace d = dbm::detail;
@@ -115,41 +116,18 @@ void plain_elastic_loop(dbm::beam_arrays<T>& b, const T* X, const T* Q, dbm::bea
 #pragma GCC ivdep
 #endif
   for (std::size_t k = 0; k < n; ++k) {
-    const int e1 = bi[k], e2 = bj[k];
-    T ex[3] = {X[3 * e2] - X[3 * e1], X[3 * e2 + 1] - X[3 * e1 + 1], X[3 * e2 + 2] - X[3 * e1 + 2]};
-    const T L = std::sqrt(ex[0] * ex[0] + ex[1] * ex[1] + ex[2] * ex[2]), inv_L = T(1) / L;
-    for (int c = 0; c < 3; ++c) ex[c] *= inv_L;
-    T a1[3], u1[3], a2[3], u2[3], v1[3], v2[3];
-    d::frame_axes(Q[4 * e1 + 3], Q[4 * e1], Q[4 * e1 + 1], Q[4 * e1 + 2], r1w[k], r1x[k], r1y[k], r1z[k], a1, u1);
-    d::frame_axes(Q[4 * e2 + 3], Q[4 * e2], Q[4 * e2 + 1], Q[4 * e2 + 2], r2w[k], r2x[k], r2y[k], r2z[k], a2, u2);
-    const T n1 = std::sqrt(d::transport_select(a1, u1, ex, v1));  // |v1|, v1 not yet normalised
-    const T n2 = std::sqrt(d::transport_select(a2, u2, ex, v2));
-    const T inv_n12 = T(1) / (n1 * n2);
-    for (int c = 0; c < 3; ++c) v1[c] *= n2 * inv_n12, v2[c] *= n1 * inv_n12;
-    const T cos_t = v1[0] * v2[0] + v1[1] * v2[1] + v1[2] * v2[2];
-    const T sin_t = ex[0] * (v1[1] * v2[2] - v1[2] * v2[1]) + ex[1] * (v1[2] * v2[0] - v1[0] * v2[2]) +
-                    ex[2] * (v1[0] * v2[1] - v1[1] * v2[0]);
-    const T th = d::branch_free_atan2(sin_t, cos_t);
-    T ey[3] = {v1[0] + v2[0], v1[1] + v2[1], v1[2] + v2[2]};  // |theta_t| < pi/2 here
-    const T iy = T(1) / std::sqrt(ey[0] * ey[0] + ey[1] * ey[1] + ey[2] * ey[2]);
-    for (int c = 0; c < 3; ++c) ey[c] *= iy;
-    const T ez[3] = {ex[1] * ey[2] - ex[2] * ey[1], ex[2] * ey[0] - ex[0] * ey[2], ex[0] * ey[1] - ex[1] * ey[0]};
-    T ty1, tz1, sy1, sz1, ty2, tz2, sy2, sz2;
-    d::tilt_select(a1[0], a1[1], a1[2], ex, ey, ez, ty1, tz1, sy1, sz1);
-    d::tilt_select(a2[0], a2[1], a2[2], ex, ey, ez, ty2, tz2, sy2, sz2);
-    const T N = EA[k] * (L - L0[k]);
-    const T Mz1 = EI2[k] * (2 * tz1 + tz2), Mz2 = EI2[k] * (tz1 + 2 * tz2);
-    const T My1 = EI2[k] * (2 * ty1 + ty2), My2 = EI2[k] * (ty1 + 2 * ty2);
-    const T Fy = (Mz1 + Mz2) * inv_L, Fz = (My1 + My2) * inv_L, Mx = GJ[k] * th;
-    fx[k] = N * ex[0] - Fy * ey[0] + Fz * ez[0];
-    fy[k] = N * ex[1] - Fy * ey[1] + Fz * ez[1];
-    fz[k] = N * ex[2] - Fy * ey[2] + Fz * ez[2];
-    m1x[k] = Mx * ex[0] - My1 * ey[0] - Mz1 * ez[0];
-    m1y[k] = Mx * ex[1] - My1 * ey[1] - Mz1 * ez[1];
-    m1z[k] = Mx * ex[2] - My1 * ey[2] - Mz1 * ez[2];
-    m2x[k] = -Mx * ex[0] - My2 * ey[0] - Mz2 * ez[0];
-    m2y[k] = -Mx * ex[1] - My2 * ey[1] - Mz2 * ez[1];
-    m2z[k] = -Mx * ex[2] - My2 * ey[2] - Mz2 * ez[2];
+    const int p1 = 3 * bi[k], p2 = 3 * bj[k], o1 = 4 * bi[k], o2 = 4 * bj[k];
+    const T x1[3] = {X[p1], X[p1 + 1], X[p1 + 2]}, x2[3] = {X[p2], X[p2 + 1], X[p2 + 2]};
+    const T q1[4] = {Q[o1], Q[o1 + 1], Q[o1 + 2], Q[o1 + 3]}, q2[4] = {Q[o2], Q[o2 + 1], Q[o2 + 2], Q[o2 + 3]};
+    const T r1[4] = {r1w[k], r1x[k], r1y[k], r1z[k]}, r2[4] = {r2w[k], r2x[k], r2y[k], r2z[k]};
+    const d::beam_kinematics<T> kin = d::kinematics(L0[k], r1, r2, x1, q1, x2, q2);
+    const dbm::beam_local_forces<T> f =
+        d::undamaged_forces(dbm::section_stiffness<T>{EA[k], EI2[k], GJ[k]}, kin);
+    T f1[3], mo1[3], mo2[3];
+    d::world_loads(f, kin, f1, mo1, mo2);
+    fx[k] = f1[0], fy[k] = f1[1], fz[k] = f1[2];
+    m1x[k] = mo1[0], m1y[k] = mo1[1], m1z[k] = mo1[2];
+    m2x[k] = mo2[0], m2y[k] = mo2[1], m2z[k] = mo2[2];
   }
 }
 

@@ -1,6 +1,8 @@
 # libFuzzer targets (DBM_FUZZ=ON, Clang only): docs/robustness.md, "Fuzzing".
 #
 #   fuzz_update_beam   the per-beam update (beam_update.hpp) over drawn histories
+#   fuzz_update_beams  the same through update_beams (beam_arrays.hpp), bit for bit
+#                      against update_beam
 #   fuzz_mixed_mode    pseudo modes and the mixed-mode projection
 #   fuzz_damage_law    the damage law along drawn histories
 #
@@ -49,9 +51,17 @@ if(NOT status EQUAL 0)
 endif()
 ]=])
 
-foreach(name update_beam mixed_mode damage_law)
+foreach(name update_beam update_beams mixed_mode damage_law)
   set(target fuzz_${name})
-  add_executable(${target} fuzz_${name}.cpp fuzz_input.hpp)
+  if(name STREQUAL "update_beams")
+    # The same source as fuzz_update_beam, through the batched entry point;
+    # no contraction into FMA, so that the bits of the two entry points compare.
+    add_executable(${target} fuzz_update_beam.cpp fuzz_input.hpp)
+    target_compile_definitions(${target} PRIVATE DBM_FUZZ_BATCHED=1)
+    target_compile_options(${target} PRIVATE -ffp-contract=off)
+  else()
+    add_executable(${target} fuzz_${name}.cpp fuzz_input.hpp)
+  endif()
   target_link_libraries(${target} PRIVATE dbm::dbm)
   if(TARGET dbm_warnings)
     target_link_libraries(${target} PRIVATE dbm_warnings)

@@ -1,10 +1,18 @@
 // libFuzzer target: the per-beam update (paper 2.5, beam_update.hpp) of a drawn
 // beam between two drawn element states, along a drawn history of element
 // motions, for several compile-time models, in float and double.
+// Built twice: fuzz_update_beam calls update_beam; fuzz_update_beams
+// (DBM_FUZZ_BATCHED) calls update_beams on the beam and drawn copies of it
+// (the path every example runs) and requires the bits of update_beam on a
+// copy: loads, 1 - D, broken, dissipated energies.
 // docs/robustness.md, "Fuzzing", lists what is mapped and checked.
 #include "fuzz_input.hpp"
 
+#include <dbm/beam_arrays.hpp>
 #include <dbm/beam_update.hpp>
+
+#include <cstring>
+#include <vector>
 
 namespace {
 
@@ -106,6 +114,52 @@ void check_balance(const dbm::beam_end_loads<T>& l, const dbm::element_state<T>&
                    {"|moment_1| + |moment_2| + L |force|", scale});
 }
 
+template <class T>
+bool same_bits(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+/// The update under test: update_beam, or (DBM_FUZZ_BATCHED) update_beams over
+/// 1 to 20 copies of the beam (drawn), checked bit for bit against update_beam.
+template <class Model, class T>
+dbm::beam_update_result<T> update(dbm::damaging_beam<T>& beam, const dbm::element_state<T>& e1,
+                                  const dbm::element_state<T>& e2, dbm_fuzz::input& in) {
+#ifdef DBM_FUZZ_BATCHED
+  const unsigned copies = 1 + in.choice(20);  // drawn only here: fuzz_update_beam's inputs keep their meaning
+  dbm::damaging_beam<T> reference = beam;
+  const dbm::beam_update_result<T> r = dbm::update_beam<Model>(reference, e1, e2);
+  dbm::beam_arrays<T> arr;
+  std::vector<T> pos(6), quat(8);
+  for (int c = 0; c < 3; ++c) pos[c] = e1.position[c], pos[3 + c] = e2.position[c];
+  for (int c = 0; c < 4; ++c) quat[c] = e1.orientation.coeffs()[c], quat[4 + c] = e2.orientation.coeffs()[c];
+  for (unsigned k = 0; k < copies; ++k) {
+    arr.push_back(beam);
+    arr.i.back() = 0, arr.j.back() = 1;
+  }
+  dbm::beam_load_arrays<T> out;
+  out.resize(arr.size());
+  dbm::update_beams<Model>(arr, 0, arr.size(), pos.data(), quat.data(), out);
+  for (unsigned k = 0; k < copies; ++k) {
+    const T got[] = {out.fx[k], out.fy[k], out.fz[k], out.m1x[k], out.m1y[k], out.m1z[k], out.m2x[k],
+                     out.m2y[k], out.m2z[k], arr.one_minus_D[k], arr.broken[k], arr.dissipated_I[k],
+                     arr.dissipated_II[k]};
+    const T want[] = {r.loads.force_1.x(), r.loads.force_1.y(), r.loads.force_1.z(), r.loads.moment_1.x(),
+                      r.loads.moment_1.y(), r.loads.moment_1.z(), r.loads.moment_2.x(),
+                      r.loads.moment_2.y(), r.loads.moment_2.z(), reference.damage.one_minus_D,
+                      reference.damage.broken ? T(1) : T(0), reference.dissipated_I,
+                      reference.dissipated_II};
+    for (int c = 0; c < 13; ++c)
+      DBM_FUZZ_REQUIRE(same_bits(got[c], want[c]), {"component", c}, {"update_beams", got[c]},
+                       {"update_beam", want[c]}, {"copy", k});
+  }
+  arr.get_state(0, beam);
+  return r;
+#else
+  (void)in;
+  return dbm::update_beam<Model>(beam, e1, e2);
+#endif
+}
+
 template <class T, class Model>
 void history(dbm_fuzz::input& in, const pair<T>& rest, dbm::damaging_beam<T>& beam) {
   const int steps = 1 + int(in.choice(16));
@@ -120,7 +174,7 @@ void history(dbm_fuzz::input& in, const pair<T>& rest, dbm::damaging_beam<T>& be
     dbm_fuzz::note("1 - D before", before.one_minus_D);
     dbm_fuzz::note("broken before", before.broken);
 
-    const dbm::beam_update_result<T> r = dbm::update_beam<Model>(beam, e1, e2);
+    const dbm::beam_update_result<T> r = update<Model>(beam, e1, e2, in);
     const dbm::beam_end_loads<T>& l = r.loads;
     DBM_FUZZ_REQUIRE(finite_loads(l), {"force_1.x", l.force_1.x()}, {"moment_1.x", l.moment_1.x()},
                      {"force_2.x", l.force_2.x()}, {"moment_2.x", l.moment_2.x()});
@@ -185,7 +239,7 @@ void history(dbm_fuzz::input& in, const pair<T>& rest, dbm::damaging_beam<T>& be
     if (repeat) {
       const dbm::damage_state<T> d1 = beam.damage;
       const T W1_I = beam.dissipated_I, W1_II = beam.dissipated_II;
-      const dbm::beam_update_result<T> r2 = dbm::update_beam<Model>(beam, e1, e2);
+      const dbm::beam_update_result<T> r2 = update<Model>(beam, e1, e2, in);
       DBM_FUZZ_REQUIRE(beam.damage.one_minus_D == d1.one_minus_D &&
                            beam.damage.broken == d1.broken && beam.dissipated_I == W1_I &&
                            beam.dissipated_II == W1_II,

@@ -28,7 +28,40 @@ foreach(src IN LISTS DBM_TEST_SOURCES)
   if(name MATCHES "^test_(cylinder_tests|carpiuc)$" AND TARGET dbm_fast)
     target_link_libraries(${name} PRIVATE dbm_fast)
   endif()
+  # The kernel's entry points compared bit for bit: update_beams in its vector
+  # loop (the example flags), and no contraction into FMA, which the compiler
+  # may apply differently to the vector loop and to the one-beam call.
+  if(name STREQUAL "test_beam_kernel")
+    if(TARGET dbm_fast)
+      target_link_libraries(${name} PRIVATE dbm_fast)
+    endif()
+    target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
+  endif()
   add_test(NAME ${name} COMMAND ${name})
 endforeach()
 
 add_subdirectory(downstream)
+
+# The batched beam loop must stay vectorised (GCC's report on one translation
+# unit per model, AVX2 baseline): tests/vectorise/check.cmake.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  get_target_property(DBM_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  set(DBM_VECTORISE_CASES
+    "none|double" "damage|double" "all|double" "all|float"
+    "all | dbm::effect::smooth_closure | dbm::effect::damage_factor|double")
+  set(index 0)
+  foreach(case IN LISTS DBM_VECTORISE_CASES)
+    string(REPLACE "|double" ";double" case_list "${case}")
+    string(REPLACE "|float" ";float" case_list "${case_list}")
+    list(GET case_list 0 effects)
+    list(GET case_list 1 scalar)
+    add_test(NAME vectorise_update_beams_${index}
+             COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER}
+                     -DINCLUDE=${PROJECT_SOURCE_DIR}/include -DEIGEN=${DBM_EIGEN_INCLUDE}
+                     "-DEFFECTS=dbm::effect::${effects}" -DSCALAR=${scalar}
+                     -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/vectorise/update_beams_tu.cpp
+                     -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/vectorise_${index}.o
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/vectorise/check.cmake)
+    math(EXPR index "${index} + 1")
+  endforeach()
+endif()

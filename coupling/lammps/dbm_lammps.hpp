@@ -19,7 +19,8 @@
 //      property/atom values are refreshed only when ghosts are rebuilt, and the
 //      same arithmetic on the same omega (comm_modify vel yes) gives the owner's
 //      bits;
-//   2. every beam touching a local atom is evaluated by dbm::update_beam, in its
+//   2. every beam touching a local atom is evaluated by dbm::beam_step (the
+//      kernel update_beam and update_beams call), on the slot's constants, in its
 //      canonical orientation (lower tag = element 1), from the local atom and
 //      the partner (local or ghost): the two ranks holding a beam do the same
 //      arithmetic on the same bits and evolve the same damage;
@@ -29,7 +30,9 @@
 // ranks is evaluated on both, each keeping its own end.
 #pragma once
 
-#include <dbm/beam_update.hpp>
+#include <dbm/beam_kernel.hpp>
+
+#include "beam_slots.hpp"
 #include <dbm/error.hpp>
 
 #include <mpi.h>
@@ -50,60 +53,6 @@
 
 namespace dbm {
 namespace lammps {
-
-/// Doubles per beam slot (layout: pack_beam()).
-inline constexpr int beam_slot_width = 26;
-/// Ints per beam slot: partner tag (0: empty slot), slot index of the beam in
-/// the partner, global beam id.
-inline constexpr int link_width = 3;
-
-/// The beam's set-up data and state as beam_slot_width doubles (element
-/// indices are not stored: the slot's link says who the partner is).
-inline void pack_beam(const damaging_beam<double>& b, double* s) {
-  const auto& p = b.bond.props;
-  const auto& m = b.modes;
-  const double v[beam_slot_width] = {
-      p.L0, p.radius, p.E0, p.nu,
-      b.bond.rest_frame_1.w(), b.bond.rest_frame_1.x(), b.bond.rest_frame_1.y(), b.bond.rest_frame_1.z(),
-      b.bond.rest_frame_2.w(), b.bond.rest_frame_2.x(), b.bond.rest_frame_2.y(), b.bond.rest_frame_2.z(),
-      b.A_voronoi,
-      m.K_I, m.K_shear, m.K_bending, m.K_torsion, m.delta_e_I, m.delta_e_II, m.G_f_I, m.G_f_II, m.radius,
-      b.damage.one_minus_D, b.damage.broken ? 1.0 : 0.0, b.dissipated_I, b.dissipated_II};
-  std::memcpy(s, v, sizeof v);
-}
-
-inline damaging_beam<double> unpack_beam(const double* s, int i, int j) {
-  damaging_beam<double> b;
-  b.bond.i = i;
-  b.bond.j = j;
-  b.bond.props = beam_properties<double>{s[0], s[1], s[2], s[3]};
-  b.bond.rest_frame_1 = Eigen::Quaterniond(s[4], s[5], s[6], s[7]);
-  b.bond.rest_frame_2 = Eigen::Quaterniond(s[8], s[9], s[10], s[11]);
-  b.A_voronoi = s[12];
-  b.modes = pseudo_mode_constants<double>{s[13], s[14], s[15], s[16], s[17], s[18], s[19], s[20], s[21]};
-  b.damage.one_minus_D = s[22];
-  b.damage.broken = s[23] != 0.0;
-  b.dissipated_I = s[24];
-  b.dissipated_II = s[25];
-  return b;
-}
-
-/// Only the state changes during a run: write it back.
-inline void store_beam_state(const damaging_beam<double>& b, double* s) {
-  s[22] = b.damage.one_minus_D;
-  s[23] = b.damage.broken ? 1.0 : 0.0;
-  s[24] = b.dissipated_I;
-  s[25] = b.dissipated_II;
-}
-
-/// exp(dt w / 2): the reference integrator's rotation increment (same
-/// arithmetic, so the same orientations for the same omega).
-inline Eigen::Quaterniond rotation_increment(const Eigen::Vector3d& w, double dt) {
-  const double n = std::sqrt(w.squaredNorm());
-  const double half = 0.5 * dt * n;
-  const double s = half > 1e-4 ? std::sin(half) / n : 0.5 * dt * (1.0 - half * half / 6.0);
-  return Eigen::Quaterniond(std::cos(half), s * w.x(), s * w.y(), s * w.z());
-}
 
 /// Runs one LAMMPS command; a failure becomes a dbm::io_error with LAMMPS's
 /// message when LAMMPS is built with exceptions (LAMMPS_EXCEPTIONS).  Debian's
@@ -283,19 +232,21 @@ public:
   /// Collective.  Broken beams (each counted by the owner of its lower tag).
   long broken_count() const {
     long here = 0;
-    for_each_owned_beam([&](int, const double* s) { here += s[23] != 0.0; });
+    for_each_owned_beam([&](int, const double* s) { here += slot_state(s).broken != 0.0; });
     long all = 0;
     MPI_Allreduce(&here, &all, 1, MPI_LONG, MPI_SUM, comm_);
     return all;
   }
 
-  /// Collective.  Per beam (global id): 1 - D, broken, dissipated I*, II*
-  /// (4 values per beam), identical on every rank.  Memory of the whole
-  /// lattice on every rank: for tests and the end of modest runs.
+  /// Collective.  Per beam (global id): its kernel state, the fields of
+  /// beam_state (1 - D, broken, dissipated I*, II*: state_width values per
+  /// beam), identical on every rank.  Memory of the whole lattice on every
+  /// rank: for tests and the end of modest runs.
+  static constexpr int state_width = int(beam_state<double>::count);
   std::vector<double> beam_states() const {
-    std::vector<double> here(4 * std::size_t(beam_count_), 0.0), all(here.size());
+    std::vector<double> here(state_width * std::size_t(beam_count_), 0.0), all(here.size());
     for_each_owned_beam([&](int b, const double* s) {
-      for (int k = 0; k < 4; ++k) here[4 * std::size_t(b) + k] = s[22 + k];
+      for (int k = 0; k < state_width; ++k) here[state_width * std::size_t(b) + k] = s[beam_constant_width + k];
     });
     MPI_Allreduce(here.data(), all.data(), int(all.size()), MPI_DOUBLE, MPI_SUM, comm_);
     return all;
@@ -344,7 +295,7 @@ public:
         pack_beam(beams[b], ref);
         const double* own = slot[a] + beam_slot_width * s;
         if (beams[b].bond.i != lo || beams[b].bond.j != hi ||
-            std::memcmp(own, ref, 22 * sizeof(double)) != 0) { ++bad; continue; }
+            std::memcmp(own, ref, beam_constant_width * sizeof(double)) != 0) { ++bad; continue; }
         const int p = local[l[0]];
         if (p >= 0) {
           const int* m = link[p] + link_width * l[1];
@@ -429,7 +380,8 @@ private:
     if (new_step) {
       last_step_ = step;
       for (int a = 0; a < nall; ++a) {
-        const Eigen::Quaterniond dq = rotation_increment(Eigen::Vector3d(omega[a][0], omega[a][1], omega[a][2]), dt_);
+        const Eigen::Quaterniond dq =
+            dbm::rotation_increment(Eigen::Vector3d(omega[a][0], omega[a][1], omega[a][2]), dt_);
         Eigen::Quaterniond qa = dq * Eigen::Quaterniond(q[a][0], q[a][1], q[a][2], q[a][3]);
         qa.normalize();
         q[a][0] = qa.w(), q[a][1] = qa.x(), q[a][2] = qa.y(), q[a][3] = qa.z();
@@ -446,10 +398,6 @@ private:
     if (loads_.size() < std::size_t(nlocal) * slots_ * 6) loads_.resize(std::size_t(nlocal) * slots_ * 6);
     // Atoms that left this rank must not leave their old values behind.
     std::fill(tracked_local_.begin(), tracked_local_.end(), 0.0);
-    auto state = [&](int a) {
-      return element_state<double>{Eigen::Vector3d(x[a][0], x[a][1], x[a][2]),
-                                   Eigen::Quaterniond(q[a][0], q[a][1], q[a][2], q[a][3])};
-    };
     for (int a = 0; a < nlocal; ++a) {
       for (int s = 0; s < slots_; ++s) {
         const int* l = link[a] + link_width * s;
@@ -459,7 +407,7 @@ private:
         // A broken beam acts only through closure, i.e. when its atoms are
         // closer than L0 (< the ghost cutoff): a partner beyond the ghosts is a
         // fragment that flew away, with no load (its slot keeps zeros).
-        if (p < 0 && slot[a][beam_slot_width * s + 23] != 0.0) {
+        if (p < 0 && slot_state(slot[a] + beam_slot_width * s).broken != 0.0) {
           std::fill_n(&loads_[(std::size_t(a) * slots_ + s) * 6], 6, 0.0);
           continue;
         }
@@ -476,19 +424,26 @@ private:
         if (partner_local && !a_first) continue;
         double* own = slot[a] + beam_slot_width * s;
         const int e1 = a_first ? a : p, e2 = a_first ? p : a;
-        damaging_beam<double> beam = unpack_beam(own, tag[e1] - 1, tag[e2] - 1);
-        const beam_end_loads<double> out = update_beam<Model>(beam, state(e1), state(e2)).loads;
+        // The shared kernel on the slot's constants and state (beam_step, the
+        // function update_beam and update_beams call).
+        const beam_constants<double> c = slot_constants(own);
+        beam_state<double> st = slot_state(own);
+        // Quaternions are stored (w, x, y, z); the kernel takes (x, y, z, w).
+        const double q1[4] = {q[e1][1], q[e1][2], q[e1][3], q[e1][0]};
+        const double q2[4] = {q[e2][1], q[e2][2], q[e2][3], q[e2][0]};
+        const beam_step_result<double> out = beam_step<Model>(c, st, x[e1], q1, x[e2], q2);
         if (new_step) ++evaluations_;
-        if (new_step) store_beam_state(beam, own);
-        const Eigen::Vector3d& fa = a_first ? out.force_1 : out.force_2;
-        const Eigen::Vector3d& ma = a_first ? out.moment_1 : out.moment_2;
+        if (new_step) store_slot_state(st, own);
         double* la = &loads_[(std::size_t(a) * slots_ + s) * 6];
-        for (int d = 0; d < 3; ++d) la[d] = fa[d], la[3 + d] = ma[d];
+        for (int d = 0; d < 3; ++d) {
+          la[d] = a_first ? out.force_1[d] : -out.force_1[d];
+          la[3 + d] = a_first ? out.moment_1[d] : out.moment_2[d];
+        }
         if (partner_local) {
           const int ps = l[1];
-          if (new_step) store_beam_state(beam, slot[p] + beam_slot_width * ps);
+          if (new_step) store_slot_state(st, slot[p] + beam_slot_width * ps);
           double* lp = &loads_[(std::size_t(p) * slots_ + ps) * 6];
-          for (int d = 0; d < 3; ++d) lp[d] = out.force_2[d], lp[3 + d] = out.moment_2[d];
+          for (int d = 0; d < 3; ++d) lp[d] = -out.force_1[d], lp[3 + d] = out.moment_2[d];
         }
       }
     }

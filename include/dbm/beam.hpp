@@ -1,5 +1,5 @@
 // dbm — Euler-Bernoulli beam bond (paper section 2.1 and its reference [19];
-// DESIGN.md section 2).
+// docs/model.md section 2).
 //
 // A clamped-clamped 3D frame element between the centres of two elements.
 // The kernel is co-rotational: the current beam frame is built from the two
@@ -26,6 +26,7 @@
 #pragma once
 
 #include <dbm/curvilinear.hpp>
+#include <dbm/detail/branch_free_math.hpp>
 #include <dbm/error.hpp>
 
 #include <Eigen/Core>
@@ -63,7 +64,7 @@ struct element_state {
   Eigen::Quaternion<T> orientation;
 };
 
-/// Geometry and elasticity of a circular-section beam (DESIGN section 2).
+/// Geometry and elasticity of a circular-section beam (docs/model.md section 2).
 /// Built by make_beam_properties(), which validates.
 template <class T>
 struct beam_properties {
@@ -126,7 +127,7 @@ Eigen::Quaternion<T> frame_from_axis(const Eigen::Matrix<T, 3, 1>& n) {
 }  // namespace detail
 
 /// Creates the bond between elements i and j in their current (rest) states
-/// (DESIGN section 2: the end frames relative to each element are stored now).
+/// (docs/model.md section 2: the end frames relative to each element are stored now).
 /// L0 is the current distance of the centres.  Throws dbm::parameter_error
 /// naming "L0" if the elements coincide, and as make_beam_properties() for the
 /// material.  Precondition: unit orientation quaternions.
@@ -150,7 +151,7 @@ beam_bond<T> make_beam_bond(int i, int j, const element_state<T>& e1, const elem
   return beam_bond<T>{i, j, props, r1, r2};
 }
 
-/// Deformation of a bond in its current beam frame (DESIGN section 2).
+/// Deformation of a bond in its current beam frame (docs/model.md section 2).
 /// Angles in radians; see the sign conventions at the top of this file.
 template <class T>
 struct beam_deformation {
@@ -158,7 +159,7 @@ struct beam_deformation {
   T elongation;  ///< L - L0, signed (> 0 in tension)
   T theta_y1, theta_z1, theta_y2, theta_z2;  ///< bending angles, in [-pi, pi]
   T theta_t;     ///< torsion theta_x,2 - theta_x,1, in [-pi, pi]
-  end_slopes<T> slopes;          ///< geometric end slopes for curvilinear_excess (section 4)
+  end_slopes<T> slopes;          ///< geometric end slopes for curvilinear_excess (docs/model.md section 3)
   Eigen::Matrix<T, 3, 3> frame;  ///< columns e_x, e_y, e_z of the current beam frame (world)
 };
 
@@ -170,151 +171,217 @@ struct beam_deformation {
 /// direction of the tilt is kept, only its magnitude is limited.
 inline constexpr double max_end_slope = 1e3;
 
-namespace detail {
+// ---- the beam's stages, on plain scalars -----------------------------------------
+// Written once for every scalar (float, double, AutoDiffScalar) and for both
+// entry points (update_beam, update_beams: beam_kernel.hpp): no branch, every
+// case computed and then chosen by detail::select, so that a loop over beams
+// vectorises.  The public functions below (deformation, local_forces, to_world,
+// elastic_energy_split) are thin adapters to Eigen types over these stages.
 
-/// The unit vector u (perpendicular to the unit axis a) carried by the minimal
-/// rotation that takes a onto the unit vector e, i.e. R u with
-/// R = I - (a + e)(a + e)^T / (1 + c) + 2 e a^T, c = a.e, which for u.a = 0
-/// reduces to u - (e.u) / (1 + c) (a + e).  No trigonometry, exact for any
-/// angle below pi.  At c -> -1 the minimal rotation is undefined (the end axis
-/// points backwards, a beam broken long ago): take the half turn about the
-/// end's third axis, which maps u to -u.  The switch is at 1 + c = 1e-6: the
-/// rounding of 1 + c (absolute eps) costs the formula a relative eps / (1 + c),
-/// 1e-10 in double there.
-/// Result re-projected on the plane normal to e and normalised, so that later
-/// atan2 / bisector computations see unit vectors.
+/// Stiffness factors of a circular section, premultiplied once per beam.
 template <class T>
-Eigen::Matrix<T, 3, 1> transport(const Eigen::Matrix<T, 3, 1>& a, const Eigen::Matrix<T, 3, 1>& u,
-                                 const Eigen::Matrix<T, 3, 1>& e) {
-  using std::sqrt;
-  const T one_plus_c = T(1) + a.dot(e);
-  Eigen::Matrix<T, 3, 1> v;
-  if (one_plus_c > T(1e-6)) v = u - (e.dot(u) / one_plus_c) * (a + e);
-  else v = -u;
-  v -= e.dot(v) * e;
-  return v / sqrt(v.squaredNorm());
-}
-
-/// Tilt of a unit end axis a from e_x, as the rotation vector of the minimal
-/// rotation e_x -> a resolved on e_y, e_z, plus the geometric slopes.
-template <class T>
-struct end_tilt {
-  T theta_y, theta_z, slope_y, slope_z;
+struct section_stiffness {
+  T EA_L0;   ///< E0 A / L0
+  T EI2_L0;  ///< 2 E0 I / L0
+  T GJ_L0;   ///< G J / L0
 };
 
+/// The section's stiffness factors from its properties (the one place they are formed).
 template <class T>
-end_tilt<T> tilt(const Eigen::Matrix<T, 3, 1>& a, const Eigen::Matrix<T, 3, 3>& f) {
-  using std::atan2;
-  using std::sqrt;
-  const T c = a.dot(f.col(0));
-  const T y = a.dot(f.col(1));
-  const T z = a.dot(f.col(2));
-  const T s2 = y * y + z * z;  // sin^2 of the tilt angle phi
-  // Rotation vector = phi / sin(phi) * (e_x cross a); e_x cross a has components
-  // (-z, y) on (e_y, e_z), hence theta_y = -k z, theta_z = k y with k = phi / s.
-  if (c > T(0) && s2 < T(1e-8)) {
-    // k = asin(s)/s = 1 + s^2/6 + 3 s^4/40 + O(s^6); the omitted term is
-    // < 5/112 * 1e-24: exact in double.  This branch avoids sqrt at s = 0
-    // (infinite derivative for a dual number) and the 0/0 of atan2(s, c)/s.
-    const T k = T(1) + s2 * (T(1) / T(6) + s2 * (T(3) / T(40)));
-    // |slope| <= 1e-4 / c with c ~ 1 here: never near the cap.
-    return end_tilt<T>{-k * z, k * y, y / c, z / c};
+section_stiffness<T> stiffness_of(const beam_properties<T>& p) {
+  return section_stiffness<T>{p.E0 * p.area() / p.L0, T(2) * p.E0 * p.second_moment() / p.L0,
+                              p.shear_modulus() * p.polar_moment() / p.L0};
+}
+
+namespace detail {
+
+/// The beam's kinematics in its current frame (what deformation() reports).
+template <class T>
+struct beam_kinematics {
+  T L, inv_L, elongation;      ///< chord, 1 / chord, L - L0
+  T ex[3], ey[3], ez[3];       ///< current beam frame, world components
+  T theta_y1, theta_z1, theta_y2, theta_z2, theta_t;  ///< bending angles, torsion
+  end_slopes<T> slopes;        ///< for curvilinear_excess
+};
+
+/// Columns 0 and 1 (the end axis a and the carried transverse axis u) of the
+/// rotation matrix of the unit quaternion q * r, q = (x, y, z, w) of an
+/// element and r = (w, x, y, z) its rest frame.
+template <class T>
+DBM_INLINE void end_axes(const T* q, T w2, T x2, T y2, T z2, T* a, T* u) {
+  const T w1 = q[3], x1 = q[0], y1 = q[1], z1 = q[2];
+  const T w = w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2;
+  const T x = w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2;
+  const T y = w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2;
+  const T z = w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2;
+  a[0] = T(1) - T(2) * (y * y + z * z);
+  a[1] = T(2) * (x * y + w * z);
+  a[2] = T(2) * (x * z - w * y);
+  u[0] = T(2) * (x * y - w * z);
+  u[1] = T(1) - T(2) * (x * x + z * z);
+  u[2] = T(2) * (y * z + w * x);
+}
+
+/// The unit vector u (perpendicular to the unit axis a) carried onto the plane
+/// normal to the unit vector e by the minimal rotation a -> e:
+/// R u = u - (e.u) / (1 + c) (a + e), c = a.e, exact for any angle below pi.
+/// Formed times (1 + c), which the caller's normalisation removes (no division
+/// here).  At 1 + c <= 1e-6 (the end axis points backwards, a beam broken long
+/// ago) the minimal rotation is undefined: the half turn about the end's third
+/// axis is taken, u -> -u; the rounding of 1 + c costs the formula a relative
+/// eps / (1 + c), 1e-10 in double at the switch.  The result is re-projected on
+/// the plane normal to e; returns its squared norm (never below ~1e-12).
+template <class T>
+DBM_INLINE T transport(const T* a, const T* u, const T* e, T* w) {
+  const T one_plus_c = T(1) + a[0] * e[0] + a[1] * e[1] + a[2] * e[2];
+  const bool regular = one_plus_c > T(1e-6);
+  const T eu = e[0] * u[0] + e[1] * u[1] + e[2] * u[2];
+  DBM_UNROLL for (int k = 0; k < 3; ++k) {
+    const T carried = one_plus_c * u[k] - eu * (a[k] + e[k]), reversed = -u[k];
+    w[k] = select(regular, carried, reversed);
   }
-  if (!(s2 > T(0))) {
-    // Axis exactly reversed (c = -1): tilt pi, direction undefined; report it
-    // about e_z, consistently with the saturated slope.
-    return end_tilt<T>{T(0), detail::pi<T>(), T(max_end_slope), T(0)};
-  }
-  const T s = sqrt(s2);
-  const T k = atan2(s, c) / s;
-  if (s < T(max_end_slope) * c) return end_tilt<T>{-k * z, k * y, y / c, z / c};
-  // Saturate along the tilt direction: continuous with y/c, z/c at s = cap c.
-  const T sat = T(max_end_slope) / s;
-  return end_tilt<T>{-k * z, k * y, sat * y, sat * z};
+  const T ew = e[0] * w[0] + e[1] * w[1] + e[2] * w[2];
+  DBM_UNROLL for (int k = 0; k < 3; ++k) w[k] -= ew * e[k];
+  return w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
+}
+
+/// Tilt of the unit end axis a from e_x: the rotation vector of the minimal
+/// rotation e_x -> a resolved on e_y, e_z (theta_y = -k z, theta_z = k y with
+/// k = phi / sin(phi), y, z the axis' components), and the geometric slopes
+/// y / c, z / c (c = cos(phi)) saturated at max_end_slope along the tilt.
+/// Three cases, computed and selected:
+///  - small tilt (c > 0, sin^2 < 1e-8): k by its series 1 + s^2/6 + 3 s^4/40
+///    (the omitted term < 5/112 * 1e-24: exact in double; avoids the 0/0 of
+///    atan2(s, c) / s and, for a dual number, the infinite derivative of sqrt
+///    at 0, which the select discards);
+///  - axis exactly reversed (sin = 0, c < 0): tilt pi about e_z, direction
+///    undefined, slope saturated;
+///  - otherwise k = atan2(s, c) / s.
+/// 1/s (for k and the cap) and 1/c (for the slopes) come from one division;
+/// 1/c is used only within the cap, s < cap c, which needs c > 1/cap roughly,
+/// so c is replaced by 1 below 1e-4 and s c never underflows where 1/s would not.
+template <class T>
+DBM_INLINE void tilt(const T* a, const T* ex, const T* ey, const T* ez, T& theta_y, T& theta_z,
+                     T& slope_y, T& slope_z) {
+  const T c = a[0] * ex[0] + a[1] * ex[1] + a[2] * ex[2];
+  const T y = a[0] * ey[0] + a[1] * ey[1] + a[2] * ey[2];
+  const T z = a[0] * ez[0] + a[1] * ez[1] + a[2] * ez[2];
+  const T s2 = y * y + z * z;
+  const T s = kernel_sqrt(s2);
+  // Bitwise & and | on the conditions (no short circuit: masks for the vectoriser).
+  const bool small = (c > T(0)) & (s2 < T(1e-8));
+  const bool reversed = !(s2 > T(0)) & !small;
+  const T k_series = T(1) + s2 * (T(1) / T(6) + s2 * (T(3) / T(40)));
+  const T s_safe = select(s > T(0), s, T(1));
+  const T c_safe = select(c > T(1e-4), c, T(1));
+  const T inv_sc = T(1) / (s_safe * c_safe);
+  const T inv_s = c_safe * inv_sc, inv_c = s_safe * inv_sc;
+  const T k_general = kernel_atan2(s, c) * inv_s;
+  const T k = select(small, k_series, k_general);
+  const T cap = T(max_end_slope);
+  const bool within = small | (s < cap * c);
+  const T sat = cap * inv_s;
+  const T ty = -k * z, tz = k * y, py = y * inv_c, pz = z * inv_c, qy = sat * y, qz = sat * z;
+  theta_y = select(reversed, T(0), ty);
+  theta_z = select(reversed, pi<T>(), tz);
+  const T sy = select(within, py, qy), sz = select(within, pz, qz);
+  slope_y = select(reversed, cap, sy);
+  slope_z = select(reversed, T(0), sz);
+}
+
+/// Stage 1, kinematics (docs/model.md section 2): the current beam frame and the
+/// deformation measured in it, from the two elements' positions x (3 values)
+/// and unit quaternions q (x, y, z, w: Eigen's coefficient order) and the
+/// beam's rest length and rest frames r = (w, x, y, z).
+///  - e_x = (x2 - x1) / L;
+///  - each end's transverse axis carried onto the plane normal to e_x by the
+///    minimal rotation of its axis onto e_x (transport), both normalised with
+///    one division;
+///  - theta_t = signed angle between the two carried axes about e_x; e_y their
+///    bisector (v1 + v2 for cos >= 0, +-e_x x (v1 - v2) otherwise, the sign
+///    read from sin and cos so that the frame does not wait for the atan2),
+///    e_z = e_x x e_y;
+///  - bending angles and slopes: tilt() of each end axis.
+/// Covariant under a global rotation at every step: a rigid motion gives zero
+/// deformation to rounding.  Angles wrap at +-pi.
+template <class T>
+DBM_INLINE beam_kinematics<T> kinematics(const T& L0, const T* r1, const T* r2, const T* x1,
+                                         const T* q1, const T* x2, const T* q2) {
+  beam_kinematics<T> k;
+  T* ex = k.ex;
+  DBM_UNROLL for (int c = 0; c < 3; ++c) ex[c] = x2[c] - x1[c];
+  k.L = kernel_sqrt(T(ex[0] * ex[0] + ex[1] * ex[1] + ex[2] * ex[2]));
+  k.inv_L = T(1) / k.L;
+  DBM_UNROLL for (int c = 0; c < 3; ++c) ex[c] *= k.inv_L;
+  k.elongation = k.L - L0;
+  T a1[3], u1[3], a2[3], u2[3];
+  end_axes(q1, r1[0], r1[1], r1[2], r1[3], a1, u1);
+  end_axes(q2, r2[0], r2[1], r2[2], r2[3], a2, u2);
+  T v1[3], v2[3];
+  const T n1 = kernel_sqrt(transport(a1, u1, ex, v1));
+  const T n2 = kernel_sqrt(transport(a2, u2, ex, v2));
+  const T inv_n12 = T(1) / (n1 * n2);  // 1/n1 and 1/n2 from one division
+  const T inv_n1 = n2 * inv_n12, inv_n2 = n1 * inv_n12;
+  DBM_UNROLL for (int c = 0; c < 3; ++c) v1[c] *= inv_n1, v2[c] *= inv_n2;
+  const T cos_t = v1[0] * v2[0] + v1[1] * v2[1] + v1[2] * v2[2];
+  const T cx = v1[1] * v2[2] - v1[2] * v2[1], cy = v1[2] * v2[0] - v1[0] * v2[2],
+          cz = v1[0] * v2[1] - v1[1] * v2[0];
+  const T sin_t = ex[0] * cx + ex[1] * cy + ex[2] * cz;
+  k.theta_t = kernel_atan2(sin_t, cos_t);
+  // theta_t < 0 exactly when sin_t < 0, or sin_t = -0 with cos_t < 0
+  // (atan2(-0, x < 0) = -pi): at theta_t = +-pi e_y is v1 turned by theta_t / 2.
+  const bool theta_negative = (sin_t < T(0)) | (sign_bit(sin_t) & (cos_t < T(0)));
+  const T sg = select(theta_negative, T(-1), T(1));
+  const bool near = cos_t >= T(0);
+  const T dv[3] = {v1[0] - v2[0], v1[1] - v2[1], v1[2] - v2[2]};
+  const T sum[3] = {v1[0] + v2[0], v1[1] + v2[1], v1[2] + v2[2]};
+  const T turned[3] = {sg * (ex[1] * dv[2] - ex[2] * dv[1]), sg * (ex[2] * dv[0] - ex[0] * dv[2]),
+                       sg * (ex[0] * dv[1] - ex[1] * dv[0])};
+  T* ey = k.ey;
+  DBM_UNROLL for (int c = 0; c < 3; ++c) ey[c] = select(near, sum[c], turned[c]);
+  const T inv_y = T(1) / kernel_sqrt(T(ey[0] * ey[0] + ey[1] * ey[1] + ey[2] * ey[2]));
+  DBM_UNROLL for (int c = 0; c < 3; ++c) ey[c] *= inv_y;
+  k.ez[0] = ex[1] * ey[2] - ex[2] * ey[1];
+  k.ez[1] = ex[2] * ey[0] - ex[0] * ey[2];
+  k.ez[2] = ex[0] * ey[1] - ex[1] * ey[0];
+  tilt(a1, ex, ey, k.ez, k.theta_y1, k.theta_z1, k.slopes.a_y, k.slopes.a_z);
+  tilt(a2, ex, ey, k.ez, k.theta_y2, k.theta_z2, k.slopes.b_y, k.slopes.b_z);
+  return k;
 }
 
 }  // namespace detail
 
-/// Deformation of bond b for the current element states (DESIGN section 2).
-///
-/// Construction (exact for any finite rotation, no small-angle shortcut):
-///  - e_x = (x2 - x1) / L;
-///  - for each end k, the current end frame F_k = q_k * rest_frame_k; its
-///    y axis is carried onto the plane normal to e_x by the minimal rotation
-///    that takes F_k's x axis onto e_x (detail::transport);
-///  - theta_t = signed angle from end 1's transported y axis to end 2's about
-///    e_x (atan2); e_y is their bisector, e_z = e_x cross e_y;
-///  - bending angles: the minimal-rotation vector from e_x to each end's axis,
-///    resolved on e_y, e_z; slopes: its y and z components over its x
-///    component, saturated at |slope| <= max_end_slope.
-/// Every step is covariant under a global rotation, so a rigid motion of the
-/// pair gives zero deformation to rounding.  The torsion and bending angles
-/// wrap at +-pi (meaningless there anyway: the beam is broken long before).
-///
+/// Deformation of bond b for the current element states (docs/model.md
+/// section 2): the kinematics stage (detail::kinematics, exact for any finite
+/// rotation, no small-angle shortcut) with the frame as an Eigen matrix.
+/// Angles in radians; see the sign conventions at the top of this file.
 /// Preconditions: b built by make_beam_bond(); unit quaternions; L > 0.
 template <class T>
 beam_deformation<T> deformation(const beam_bond<T>& b, const element_state<T>& e1,
                                 const element_state<T>& e2) {
-  using std::atan2;
-  using std::sqrt;
-  using V = Eigen::Matrix<T, 3, 1>;
-  using M = Eigen::Matrix<T, 3, 3>;
   DBM_ASSERT(!(std::abs(detail::to_double(e1.orientation.squaredNorm()) - 1.0) >= 1e-4));
   DBM_ASSERT(!(std::abs(detail::to_double(e2.orientation.squaredNorm()) - 1.0) >= 1e-4));
-
-  const V d = e2.position - e1.position;
-  const T L = sqrt(d.squaredNorm());
-  DBM_ASSERT(!(detail::to_double(L) <= 0.0));
-  const V ex = d / L;
-
-  const M f1 = (e1.orientation * b.rest_frame_1).toRotationMatrix();
-  const M f2 = (e2.orientation * b.rest_frame_2).toRotationMatrix();
-  const V a1 = f1.col(0), a2 = f2.col(0);
-  const V v1 = detail::transport<T>(a1, f1.col(1), ex);
-  const V v2 = detail::transport<T>(a2, f2.col(1), ex);
-
-  const T cos_t = v1.dot(v2);
-  const T sin_t = ex.dot(v1.cross(v2));
-  const T theta_t = atan2(sin_t, cos_t);
-
-  // Bisector of v1, v2 without trigonometry: v1 + v2 is well conditioned for
-  // |theta_t| <= pi/2, e_x cross (v1 - v2) (perpendicular to v1 + v2 for unit
-  // vectors) for |theta_t| >= pi/2; the sign follows theta_t, so that at
-  // theta_t = +-pi e_y is v1 turned by theta_t / 2 as for every other angle.
-  V ey;
-  if (cos_t >= T(0)) {
-    ey = v1 + v2;
-  } else {
-    ey = ex.cross(V(v1 - v2));
-    if (theta_t < T(0)) ey = -ey;
-  }
-  ey /= sqrt(ey.squaredNorm());
-  M frame;
-  frame.col(0) = ex;
-  frame.col(1) = ey;
-  frame.col(2) = ex.cross(ey);
-
-  const detail::end_tilt<T> t1 = detail::tilt<T>(a1, frame);
-  const detail::end_tilt<T> t2 = detail::tilt<T>(a2, frame);
-
+  const T r1[4] = {b.rest_frame_1.w(), b.rest_frame_1.x(), b.rest_frame_1.y(), b.rest_frame_1.z()};
+  const T r2[4] = {b.rest_frame_2.w(), b.rest_frame_2.x(), b.rest_frame_2.y(), b.rest_frame_2.z()};
+  const detail::beam_kinematics<T> k =
+      detail::kinematics(b.props.L0, r1, r2, e1.position.data(), e1.orientation.coeffs().data(),
+                         e2.position.data(), e2.orientation.coeffs().data());
+  DBM_ASSERT(!(detail::to_double(k.L) <= 0.0));
   beam_deformation<T> out;
-  out.L = L;
-  out.elongation = L - b.props.L0;
-  out.theta_y1 = t1.theta_y;
-  out.theta_z1 = t1.theta_z;
-  out.theta_y2 = t2.theta_y;
-  out.theta_z2 = t2.theta_z;
-  out.theta_t = theta_t;
-  out.slopes.a_y = t1.slope_y;
-  out.slopes.b_y = t2.slope_y;
-  out.slopes.a_z = t1.slope_z;
-  out.slopes.b_z = t2.slope_z;
-  out.frame = frame;
+  out.L = k.L;
+  out.elongation = k.elongation;
+  out.theta_y1 = k.theta_y1;
+  out.theta_z1 = k.theta_z1;
+  out.theta_y2 = k.theta_y2;
+  out.theta_z2 = k.theta_z2;
+  out.theta_t = k.theta_t;
+  out.slopes = k.slopes;
+  DBM_UNROLL for (int c = 0; c < 3; ++c) out.frame(c, 0) = k.ex[c], out.frame(c, 1) = k.ey[c], out.frame(c, 2) = k.ez[c];
   return out;
 }
 
 /// Generalised forces of the clamped-clamped beam in the current beam frame
-/// (DESIGN section 2), each the stiffness conjugate of one deformation
+/// (docs/model.md section 2), each the stiffness conjugate of one deformation
 /// (positive = resisting a positive deformation):
 ///   N    = E A (L - L0) / L0                 axial, > 0 in tension
 ///   M_z1 = 2 E I (2 theta_z1 + theta_z2) / L0, M_z2 = 2 E I (theta_z1 + 2 theta_z2) / L0
@@ -345,22 +412,82 @@ beam_local_forces<T> operator*(const detail::type_identity_t<T>& factor, const b
   return scaled(f, factor);
 }
 
-/// Undamaged (modulus E0) forces for deformation d of a beam with properties p.
+/// Stored elastic energy of the undamaged beam, split by deformation mode
+/// (the pseudo-mode weights and the dissipation split need it):
+///   axial   = E A (L - L0)^2 / (2 L0)
+///   bending = 2 E I / L0 * sum over y, z of (theta_1^2 + theta_1 theta_2 + theta_2^2)
+///   torsion = G J theta_t^2 / (2 L0)
+/// local_forces() are its derivatives with respect to L, the four bending
+/// angles and theta_t.  For modulus (1 - D) E0 multiply by (1 - D).
+template <class T>
+struct beam_energy {
+  T axial, bending, torsion;
+  T total() const { return axial + bending + torsion; }
+};
+
+namespace detail {
+
+/// Stage 2, undamaged forces (modulus E0) for the kinematics k.
+template <class T>
+DBM_INLINE beam_local_forces<T> undamaged_forces(const section_stiffness<T>& s,
+                                                 const beam_kinematics<T>& k) {
+  beam_local_forces<T> f;
+  f.N = s.EA_L0 * k.elongation;
+  f.M_z1 = s.EI2_L0 * (T(2) * k.theta_z1 + k.theta_z2);
+  f.M_z2 = s.EI2_L0 * (k.theta_z1 + T(2) * k.theta_z2);
+  f.M_y1 = s.EI2_L0 * (T(2) * k.theta_y1 + k.theta_y2);
+  f.M_y2 = s.EI2_L0 * (k.theta_y1 + T(2) * k.theta_y2);
+  f.F_y = (f.M_z1 + f.M_z2) * k.inv_L;
+  f.F_z = (f.M_y1 + f.M_y2) * k.inv_L;
+  f.M_x = s.GJ_L0 * k.theta_t;
+  return f;
+}
+
+/// The undamaged stored energy, split (beam_energy).
+template <class T>
+DBM_INLINE beam_energy<T> energy_split(const section_stiffness<T>& s, const beam_kinematics<T>& k) {
+  const T qz = k.theta_z1 * k.theta_z1 + k.theta_z1 * k.theta_z2 + k.theta_z2 * k.theta_z2;
+  const T qy = k.theta_y1 * k.theta_y1 + k.theta_y1 * k.theta_y2 + k.theta_y2 * k.theta_y2;
+  beam_energy<T> e;
+  e.axial = T(0.5) * s.EA_L0 * k.elongation * k.elongation;
+  e.bending = s.EI2_L0 * (qy + qz);
+  e.torsion = T(0.5) * s.GJ_L0 * k.theta_t * k.theta_t;
+  return e;
+}
+
+/// Stage 5, world loads: force on element 1 (on element 2 it is the
+/// opposite) and the moments on each end (to_world()).
+template <class T>
+DBM_INLINE void world_loads(const beam_local_forces<T>& f, const beam_kinematics<T>& k, T* force_1,
+                            T* moment_1, T* moment_2) {
+  DBM_UNROLL for (int c = 0; c < 3; ++c) {
+    force_1[c] = f.N * k.ex[c] - f.F_y * k.ey[c] + f.F_z * k.ez[c];
+    moment_1[c] = f.M_x * k.ex[c] - f.M_y1 * k.ey[c] - f.M_z1 * k.ez[c];
+    moment_2[c] = -f.M_x * k.ex[c] - f.M_y2 * k.ey[c] - f.M_z2 * k.ez[c];
+  }
+}
+
+/// The adapters' kinematics from a public beam_deformation (frame as columns).
+template <class T>
+beam_kinematics<T> kinematics_of(const beam_deformation<T>& d) {
+  beam_kinematics<T> k;
+  k.L = d.L;
+  k.inv_L = T(1) / d.L;
+  k.elongation = d.elongation;
+  DBM_UNROLL for (int c = 0; c < 3; ++c) k.ex[c] = d.frame(c, 0), k.ey[c] = d.frame(c, 1), k.ez[c] = d.frame(c, 2);
+  k.theta_y1 = d.theta_y1, k.theta_z1 = d.theta_z1, k.theta_y2 = d.theta_y2, k.theta_z2 = d.theta_z2;
+  k.theta_t = d.theta_t;
+  k.slopes = d.slopes;
+  return k;
+}
+
+}  // namespace detail
+
+/// Undamaged (modulus E0) forces for deformation d of a beam with properties p
+/// (the stage detail::undamaged_forces).
 template <class T>
 beam_local_forces<T> local_forces(const beam_properties<T>& p, const beam_deformation<T>& d) {
-  const T EA = p.E0 * p.area();
-  const T EI = p.E0 * p.second_moment();
-  const T GJ = p.shear_modulus() * p.polar_moment();
-  beam_local_forces<T> f;
-  f.N = EA * d.elongation / p.L0;
-  f.M_z1 = T(2) * EI * (T(2) * d.theta_z1 + d.theta_z2) / p.L0;
-  f.M_z2 = T(2) * EI * (d.theta_z1 + T(2) * d.theta_z2) / p.L0;
-  f.M_y1 = T(2) * EI * (T(2) * d.theta_y1 + d.theta_y2) / p.L0;
-  f.M_y2 = T(2) * EI * (d.theta_y1 + T(2) * d.theta_y2) / p.L0;
-  f.F_y = (f.M_z1 + f.M_z2) / d.L;
-  f.F_z = (f.M_y1 + f.M_y2) / d.L;
-  f.M_x = GJ * d.theta_t / p.L0;
-  return f;
+  return detail::undamaged_forces(stiffness_of(p), detail::kinematics_of(d));
 }
 
 /// Forces and moments the beam exerts on its two elements, world frame,
@@ -370,7 +497,7 @@ struct beam_end_loads {
   Eigen::Matrix<T, 3, 1> force_1, moment_1, force_2, moment_2;
 };
 
-/// World loads on the elements from the local forces f (DESIGN section 2):
+/// World loads on the elements from the local forces f (docs/model.md section 2):
 ///   force_1  = N e_x - F_y e_y + F_z e_z,      force_2 = -force_1
 ///   moment_1 =  M_x e_x - M_y1 e_y - M_z1 e_z
 ///   moment_2 = -M_x e_x - M_y2 e_y - M_z2 e_z
@@ -394,41 +521,44 @@ struct beam_end_loads {
 /// work over a closed loop is O(theta^2) of the energy.
 template <class T>
 beam_end_loads<T> to_world(const beam_local_forces<T>& f, const beam_deformation<T>& d) {
-  using V = Eigen::Matrix<T, 3, 1>;
-  const V ex = d.frame.col(0), ey = d.frame.col(1), ez = d.frame.col(2);
   beam_end_loads<T> out;
-  out.force_1 = f.N * ex - f.F_y * ey + f.F_z * ez;
+  detail::world_loads(f, detail::kinematics_of(d), out.force_1.data(), out.moment_1.data(),
+                      out.moment_2.data());
   out.force_2 = -out.force_1;
-  out.moment_1 = f.M_x * ex - f.M_y1 * ey - f.M_z1 * ez;
-  out.moment_2 = -f.M_x * ex - f.M_y2 * ey - f.M_z2 * ez;
   return out;
 }
 
-/// Stored elastic energy of the undamaged beam, split by deformation mode
-/// (the pseudo-mode weights of DESIGN section 5 need the split):
-///   axial   = E A (L - L0)^2 / (2 L0)
-///   bending = 2 E I / L0 * sum over y, z of (theta_1^2 + theta_1 theta_2 + theta_2^2)
-///   torsion = G J theta_t^2 / (2 L0)
-/// local_forces() are its derivatives with respect to L, the four bending
-/// angles and theta_t.  For modulus (1 - D) E0 multiply by (1 - D).
-template <class T>
-struct beam_energy {
-  T axial, bending, torsion;
-  T total() const { return axial + bending + torsion; }
-};
-
+/// The undamaged stored energy of deformation d, split (the stage detail::energy_split).
 template <class T>
 beam_energy<T> elastic_energy_split(const beam_properties<T>& p, const beam_deformation<T>& d) {
-  const T EA = p.E0 * p.area();
-  const T EI = p.E0 * p.second_moment();
-  const T GJ = p.shear_modulus() * p.polar_moment();
-  const T qz = d.theta_z1 * d.theta_z1 + d.theta_z1 * d.theta_z2 + d.theta_z2 * d.theta_z2;
-  const T qy = d.theta_y1 * d.theta_y1 + d.theta_y1 * d.theta_y2 + d.theta_y2 * d.theta_y2;
-  beam_energy<T> e;
-  e.axial = EA * d.elongation * d.elongation / (T(2) * p.L0);
-  e.bending = T(2) * EI * (qy + qz) / p.L0;
-  e.torsion = GJ * d.theta_t * d.theta_t / (T(2) * p.L0);
-  return e;
+  return detail::energy_split(stiffness_of(p), detail::kinematics_of(d));
+}
+
+/// The rotation of an element over a time step, exp(dt w / 2) as a unit
+/// quaternion: rotation by |w| dt about the angular velocity w (world frame,
+/// rad/s).  The one quaternion exponential of the project: the reference
+/// integrator, the LAMMPS coupling and the tests use it, so that the same w
+/// gives the same bits everywhere.  sin(half) / |w| = dt/2 sinc(half): below
+/// half = 0.01 rad (a step turns an element by far less) the Taylor series to
+/// half^8 are exact to rounding (next terms half^10 / 10! < 3e-27 and
+/// half^10 / 11!) and avoid both 0/0 and the two libm calls.
+template <class T>
+Eigen::Quaternion<T> rotation_increment(const Eigen::Matrix<T, 3, 1>& w, const T& dt) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const T n = sqrt(w.squaredNorm());
+  const T half = T(0.5) * dt * n;
+  if (half < T(1e-2)) {
+    const T h2 = half * half;
+    auto by = [h2](int k) { return h2 * (T(1) / T(k)); };  // folded: no division
+    const T c = T(1) - by(2) * (T(1) - by(12) * (T(1) - by(30) * (T(1) - by(56))));
+    const T sinc = T(1) - by(6) * (T(1) - by(20) * (T(1) - by(42) * (T(1) - by(72))));
+    const T s = T(0.5) * dt * sinc;
+    return Eigen::Quaternion<T>(c, s * w.x(), s * w.y(), s * w.z());
+  }
+  const T s = sin(half) / n;
+  return Eigen::Quaternion<T>(cos(half), s * w.x(), s * w.y(), s * w.z());
 }
 
 /// Total stored elastic energy (modulus E0): elastic_energy_split(p, d).total().

@@ -1,4 +1,4 @@
-// dbm — exponential mixed-mode damage law (paper eq 1-4; DESIGN.md section 7).
+// dbm — exponential mixed-mode damage law (paper eq 1-4; docs/model.md section 6).
 //
 //   lambda = G~_f / (K~ delta~_e) - delta~_e / 2        (> 0: no snap-back)
 //   1 - D  = (delta~_e / delta~) exp(-(delta~ - delta~_e) / lambda)   for delta~ > delta~_e
@@ -10,12 +10,16 @@
 // The cut-off drops the tail K~ delta~_e lambda / 100 of that integral: a beam
 // breaks while it still carries 1% of the peak stress (eq 4), so the work a
 // beam takes up to rupture is G~_f - K~ delta~_e lambda / 100 (about 0.99 G~_f).
+//
+// The law is written once, as the damage stage of the per-beam kernel
+// (detail::damage_step, branch-free: beam_kernel.hpp); update_damage() and the
+// functions below are adapters over it.
 #pragma once
 
+#include <dbm/detail/branch_free_math.hpp>
 #include <dbm/error.hpp>
 #include <dbm/mixed_mode.hpp>
 
-#include <algorithm>
 #include <cmath>
 
 namespace dbm {
@@ -35,21 +39,72 @@ template <class T>
 DBM_INLINE T ln_100() {
   return T(4.60517018598809136804);
 }
-/// (delta~_e / max(delta~, delta~_e)) exp(-excess / lambda): 1 below the limit,
-/// and delta~ = 0 needs no special case.
+
+/// lambda = N / P (eq 3) as its two terms: P = K~ de~ > 0, N = G~f - P de~ / 2
+/// (> 0 for a beam accepted by make_pseudo_mode_constants: no snap-back).
 template <class T>
-T exponential_fraction(const mixed_mode_state<T>& m, const T& lambda, const T& excess) {
-  using std::exp;
-  using std::max;
-  return m.elastic_limit / max(m.opening, m.elastic_limit) * exp(-excess / lambda);
+struct softening_terms {
+  T P, N;
+};
+template <class T>
+DBM_INLINE softening_terms<T> softening_of(const mixed_mode_state<T>& m) {
+  const T P = m.stiffness * m.elastic_limit;
+  return softening_terms<T>{P, m.fracture_energy - T(0.5) * P * m.elastic_limit};
+}
+
+/// The law at m without history: 1 - D_law (eq 3, 1 below the elastic limit)
+/// and whether m is past the cut-off (eq 4).  The cut-off test
+/// excess >= lambda ln(100) and the fraction (de~ / open) exp(-excess / lambda)
+/// are written with one division, R = 1 / (open N), instead of three (a
+/// division is long, on the beam loop's dependent chain); (open R) = 1 / N: no
+/// overflow of excess P open for huge openings.  Below the elastic limit the
+/// fraction is exactly 1 (de~ N R may round below 1).
+/// (A bool beside a T in a returned struct kept it in memory, which stopped
+/// the beam loop's vectorisation: the flag is an out-parameter.)
+template <class T>
+DBM_INLINE T damage_law(const mixed_mode_state<T>& m, bool& cut) {
+  const softening_terms<T> s = softening_of(m);
+  const T excess_raw = m.opening - m.elastic_limit;
+  const T excess = select(excess_raw > T(0), excess_raw, T(0));
+  cut = excess * s.P >= s.N * ln_100<T>();
+  const T open = select(m.opening > m.elastic_limit, m.opening, m.elastic_limit);
+  const T R = T(1) / (open * s.N);
+  const T softened = (m.elastic_limit * s.N) * R * kernel_exp(T(-(excess * s.P) * (open * R)));
+  return select(excess > T(0), softened, T(1));
+}
+
+/// The damage stage: one step of the law from (1 - D, broken): initiation
+/// (eq 2), evolution (eq 3), irreversibility and cut-off (eq 4).  With
+/// Factor, a corrective factor F in [0, 1] on the damage (paper section 4):
+/// D = F D_law, so 1 - D = 1 - F + F (1 - D_law); the beam breaks at the
+/// cut-off only when F = 1, with F < 1 it keeps 1 - F of its stiffness for
+/// ever (F = 0: an elastic beam).  A broken beam stays broken with 1 - D = 0.
+template <bool Factor, class T>
+DBM_INLINE void damage_step(T& one_minus_D, bool& broken, const mixed_mode_state<T>& m, const T& F) {
+  bool cut;
+  const T law = damage_law(m, cut);
+  bool now_broken;
+  T fraction;
+  if constexpr (Factor) {
+    const T cut_law = select(cut, T(0), law);
+    now_broken = broken | (cut & (F >= T(1)));
+    fraction = (T(1) - F) + F * cut_law;
+  } else {
+    now_broken = broken | cut;
+    fraction = law;
+  }
+  const T kept = select(fraction < one_minus_D, fraction, one_minus_D);
+  one_minus_D = select(now_broken, T(0), kept);
+  broken = now_broken;
 }
 }  // namespace detail
 
 /// lambda of eq 3: the softening length of the exponential law (opening unit).
 /// Positive for beams accepted by make_pseudo_mode_constants().
 template <class T>
-DBM_INLINE T softening_length(const mixed_mode_state<T>& m) {
-  return m.fracture_energy / (m.stiffness * m.elastic_limit) - T(0.5) * m.elastic_limit;
+T softening_length(const mixed_mode_state<T>& m) {
+  const detail::softening_terms<T> s = detail::softening_of(m);
+  return s.N / s.P;
 }
 
 /// delta~_u of eq 4.
@@ -61,47 +116,29 @@ T ultimate_opening(const mixed_mode_state<T>& m) {
 /// 1 - D(delta~) of eq 3 for the current law, without history or cut-off.
 template <class T>
 T undamaged_fraction(const mixed_mode_state<T>& m) {
-  using std::max;
-  const T lambda = softening_length(m);
-  DBM_ASSERT(!(lambda <= T(0)));
-  return detail::exponential_fraction(m, lambda, T(max(T(m.opening - m.elastic_limit), T(0))));
+  DBM_ASSERT(!(softening_length(m) <= T(0)));
+  bool cut;
+  return detail::damage_law(m, cut);
 }
 
-/// One step of the law: initiation (eq 2), evolution (eq 3), irreversibility and
-/// cut-off (eq 4).  A broken beam stays broken with 1 - D = 0.
+/// One step of the law (detail::damage_step).  A broken beam stays broken
+/// with 1 - D = 0.
 template <class T>
 damage_state<T> update_damage(const damage_state<T>& previous, const mixed_mode_state<T>& m) {
-  using std::max;
-  using std::min;
-  const T lambda = softening_length(m);
-  DBM_ASSERT(!(lambda <= T(0)));
-  const T excess = max(T(m.opening - m.elastic_limit), T(0));
-  // excess >= lambda ln(100)  <=>  delta~ >= delta~_u, without forming delta~_u.
-  const bool cut = excess >= lambda * detail::ln_100<T>();
-  damage_state<T> next;
-  next.broken = previous.broken || cut;
-  next.one_minus_D = next.broken
-                         ? T(0)
-                         : T(min(previous.one_minus_D, detail::exponential_fraction(m, lambda, excess)));
+  DBM_ASSERT(!(softening_length(m) <= T(0)));
+  damage_state<T> next = previous;
+  detail::damage_step<false>(next.one_minus_D, next.broken, m, T(1));
   return next;
 }
 
 /// The same step with a corrective factor F in [0, 1] on the damage (paper
-/// section 4): D = F D_law, so 1 - D = 1 - F + F (1 - D_law).  The beam breaks
-/// at the cut-off only when F = 1; with F < 1 it keeps 1 - F of its stiffness
-/// for ever (F = 0: an elastic beam).  F = 1 gives update_damage() above.
+/// section 4, detail::damage_step): F = 1 gives update_damage() above.
 template <class T>
 damage_state<T> update_damage(const damage_state<T>& previous, const mixed_mode_state<T>& m,
                               const T& F) {
-  using std::min;
   DBM_ASSERT(F >= T(0) && F <= T(1));
-  // The plain law from an undamaged state: 1 - D_law at m, or broken (1 - D_law
-  // = 0) at the cut-off.
-  const damage_state<T> law = update_damage(damage_state<T>{}, m);
-  damage_state<T> next;
-  next.broken = previous.broken || (law.broken && F >= T(1));
-  next.one_minus_D =
-      next.broken ? T(0) : T(min(previous.one_minus_D, T((T(1) - F) + F * law.one_minus_D)));
+  damage_state<T> next = previous;
+  detail::damage_step<true>(next.one_minus_D, next.broken, m, F);
   return next;
 }
 

@@ -1,4 +1,5 @@
-// dbm — umbrella header: every core kernel (Eigen only).
+// dbm — umbrella header: every core kernel (Eigen only), both entry points of
+// the per-beam update (update_beam for one beam, update_beams over arrays).
 // The GSL reference rule is opt-in: <dbm/gsl/curvilinear_adaptive.hpp>.
 #pragma once
 
@@ -10,4 +11,6 @@
 #include <dbm/damage_law.hpp>
 #include <dbm/closure.hpp>
 #include <dbm/beam.hpp>
+#include <dbm/beam_kernel.hpp>
 #include <dbm/beam_update.hpp>
+#include <dbm/beam_arrays.hpp>

@@ -31,6 +31,16 @@
 #define DBM_INLINE inline
 #endif
 
+/// Before the kernel's 3-component loops: unrolled completely before the
+/// vectoriser sees the beam loop (which it cannot vectorise around inner loops).
+#if defined(__clang__)
+#define DBM_UNROLL _Pragma("unroll")
+#elif defined(__GNUC__)
+#define DBM_UNROLL _Pragma("GCC unroll 4")
+#else
+#define DBM_UNROLL
+#endif
+
 namespace dbm {
 
 /// Thrown for a parameter outside its admissible range (NaN included).

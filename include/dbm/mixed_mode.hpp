@@ -1,8 +1,8 @@
 // dbm — projection of the two pseudo modes onto the mixed mode (paper eq 11-12;
-// DESIGN.md section 6).
+// docs/model.md section 5).
 //
 // With a = <delta_I*> and b = delta_II* (both >= 0), beta = b / a:
-//   delta~   = sqrt(a^2 + b^2)          (the printed eq 11 misprints this, DESIGN 6)
+//   delta~   = sqrt(a^2 + b^2)          (the printed eq 11 misprints this, docs/model.md section 5)
 //   K~       = sqrt((K_I^2 a^2 + K_II^2 b^2) / (a^2 + b^2))
 //   delta~_e = de_I de_II sqrt((a^2 + b^2) / (de_II^2 a^2 + de_I^2 b^2))
 //   G~_f     = (de_II^2 a^2 G_I + de_I^2 b^2 G_II) / (de_II^2 a^2 + de_I^2 b^2)

@@ -1,4 +1,4 @@
-// dbm — pseudo modes I* and II* of a beam (paper eq 5-10; DESIGN.md section 5).
+// dbm — pseudo modes I* and II* of a beam (paper eq 5-10; docs/model.md section 4).
 //
 // Mode I*  : first-order elongation, opening <L - L0> (Macaulay bracket: a
 //            compressed beam does not open in mode I*).
@@ -73,7 +73,7 @@ struct pseudo_mode_constants {
 namespace detail {
 
 /// Smallest mode I* beam energy G_f,I* for which the damage law does not snap
-/// back at any mixity (DESIGN 7): lambda = G~f / (K~ de~) - de~ / 2 > 0, i.e.
+/// back at any mixity (docs/model.md section 6): lambda = G~f / (K~ de~) - de~ / 2 > 0, i.e.
 /// G~f > K~ de~^2 / 2 for every direction of (a, b) and every admissible K_II
 /// (a convex combination of K_shear, K_bending, K_torsion, so K_II <= K_max).
 ///
@@ -152,7 +152,7 @@ double min_material_energy(const pseudo_mode_constants<T>& c, const beam_section
 }  // namespace detail
 
 /// The smallest material fracture energy G_f,I for which the damage law of this
-/// beam does not snap back at any mixity (DESIGN 7).  Validates its input.
+/// beam does not snap back at any mixity (docs/model.md section 6).  Validates its input.
 template <class T>
 double minimum_fracture_energy(const beam_section<T>& s, const damage_parameters<T>& d,
                                shear_stiffness_form form = shear_stiffness_form::euler_bernoulli) {
@@ -164,7 +164,7 @@ double minimum_fracture_energy(const beam_section<T>& s, const damage_parameters
 ///
 /// Throws parameter_error for non-positive or non-finite L0, radius, E0,
 /// A_voronoi, for nu outside (-1, 0.5), and when the damage law would snap
-/// back (DESIGN 7); that message gives the smallest admissible G_f_I.
+/// back (docs/model.md section 6); that message gives the smallest admissible G_f_I.
 template <class T>
 pseudo_mode_constants<T> make_pseudo_mode_constants(
     const beam_section<T>& s, const damage_parameters<T>& d,
@@ -186,7 +186,7 @@ pseudo_mode_constants<T> make_pseudo_mode_constants(
 /// Pseudo-mode openings and the mode II* stiffness at one instant.
 template <class T>
 struct pseudo_mode_openings {
-  T opening_I;   ///< a = <L - L0> >= 0                 (eq 8, DESIGN 5)
+  T opening_I;   ///< a = <L - L0> >= 0                 (eq 8, docs/model.md section 4)
   T delta_sb;    ///< L_curve - L >= 0                  (eq 6)
   T delta_t;     ///< r |theta_t| >= 0                  (eq 7)
   T opening_II;  ///< b = delta_sb + delta_t >= 0        (eq 9)
@@ -199,7 +199,7 @@ struct pseudo_mode_openings {
 /// torsion angle; shear_force = |F_y| + |F_z|; bending_force = (|M_y| + |M_z|) / L
 /// with each moment the mean of the two ends' magnitudes (both >= 0; damage scales
 /// them alike, so the undamaged values give the same weights).
-/// Guards (DESIGN 5): shear_force + bending_force = 0 splits delta_sb's share
+/// Guards (docs/model.md section 4): shear_force + bending_force = 0 splits delta_sb's share
 /// evenly between K_shear and K_bending; opening_II = 0 gives K_II = K_bending.
 template <class T>
 DBM_INLINE pseudo_mode_openings<T> pseudo_modes(const pseudo_mode_constants<T>& c, const T& elongation,
@@ -230,7 +230,7 @@ DBM_INLINE pseudo_mode_openings<T> pseudo_modes(const pseudo_mode_constants<T>& 
   const T ratio_sb = o.delta_sb / (opened ? o.opening_II : T(1));
   const T f_sb = opened ? ratio_sb : T(1);
   const T K_weighted = f_sb * k_sb + (T(1) - f_sb) * c.K_torsion;
-  // b = 0 (no mode II* at all) takes K_bending (DESIGN 5).
+  // b = 0 (no mode II* at all) takes K_bending (docs/model.md section 4).
   o.K_II = opened ? K_weighted : c.K_bending;
   return o;
 }

@@ -1,7 +1,7 @@
 // Tests of the Euler-Bernoulli beam bond kernel (include/dbm/beam.hpp,
-// DESIGN.md section 2): rigid-body invariance, equilibrium, the textbook 12x12
+// docs/model.md section 2): rigid-body invariance, equilibrium, the textbook 12x12
 // stiffness at small deformation, conservativeness, end-slope conventions for
-// the curvilinear length (section 4), degenerate geometry, input validation,
+// the curvilinear length (docs/model.md section 3), degenerate geometry, input validation,
 // and genericity (AutoDiffScalar).
 #include <dbm/beam.hpp>
 #include <dbm/curvilinear.hpp>
@@ -479,7 +479,7 @@ TEST_CASE_TEMPLATE("beam: sign conventions", T, float, double) {
 
 // ---------------------------------------------------------------------------
 TEST_CASE_TEMPLATE("beam: S and C shapes give the right curvilinear excess", T, float, double) {
-  // DESIGN section 4: both ends tilted the same way (S, a = b = t) gives
+  // docs/model.md section 3: both ends tilted the same way (S, a = b = t) gives
   // L t^2 / 10 with the second-order rule, opposite tilts (C, a = -b) L t^2 / 6;
   // a sign flip at one end would swap them.  Checked in both bending planes,
   // for a beam along a random direction with random element orientations.

@@ -1,4 +1,9 @@
-// dbm — branch-free atan2 and exp for the batched beam kernel (beam_arrays.hpp).
+// dbm — the scalar layer of the per-beam kernel (beam_kernel.hpp): select,
+// sqrt, atan2, exp and the sign bit, for the arithmetic types (branch-free, so
+// that a loop over beams vectorises) and for other scalars such as Eigen's
+// AutoDiffScalar (std:: functions, found by argument-dependent lookup).  The
+// pattern of xsimd's scalar overloads and Eigen's pselect: the kernel is
+// written once against these, and each scalar type brings its own.
 //
 // Why not std::atan2 / std::exp: they are calls into libm, which the compiler
 // cannot vectorise (and libm's atan2 alone was 15% of a per-beam update).
@@ -95,7 +100,7 @@ DBM_INLINE T branch_free_atan2(T y, T x) {
   const T a2 = ay > ax ? a1_reflected : a1, a2_reflected = pi - a2;
   const T a = x < T(0) ? a2_reflected : a2;
   const T minus_a = -a;
-  // The sign bit of y (as std::signbit, which does not vectorise): atan2(-0, -1) = -pi.
+  // The sign bit of y: atan2(-0, -1) = -pi.
   const bool negative = bit_cast_value<typename float_bits<T>::integer>(y) < 0;
   return negative ? minus_a : a;
 }
@@ -154,6 +159,56 @@ DBM_INLINE T branch_free_exp(T x) {
   const T scale = bit_cast_value<T>(static_cast<I>((ni + B::bias) << B::mantissa));
   const T e = exp_polynomial(r) * scale;
   return x < B::exp_min ? T(0) : e;
+}
+
+// ---- the kernel's scalar layer ------------------------------------------------
+
+/// c ? a : b between two computed values: for arithmetic types GCC and Clang
+/// turn it into a blend inside a vectorised loop (no arithmetic in the arms,
+/// so no -fno-trapping-math is needed for it).  By value: a select between two
+/// references would be a load from a selected address, which is not a blend.
+template <class T>
+DBM_INLINE T select(bool c, T a, T b) {
+  return c ? a : b;
+}
+
+template <class T>
+DBM_INLINE T kernel_sqrt(const T& x) {
+  using std::sqrt;
+  return sqrt(x);
+}
+
+/// atan2: branch_free_atan2 for float and double (2-3 ulp, vectorises), the
+/// scalar's own atan2 otherwise (AutoDiffScalar: exact derivatives).
+template <class T>
+DBM_INLINE T kernel_atan2(const T& y, const T& x) {
+  if constexpr (std::is_floating_point_v<T>) {
+    return branch_free_atan2(y, x);
+  } else {
+    using std::atan2;
+    return atan2(y, x);
+  }
+}
+
+/// exp: branch_free_exp for float and double (1 ulp, vectorises), else the scalar's own.
+template <class T>
+DBM_INLINE T kernel_exp(const T& x) {
+  if constexpr (std::is_floating_point_v<T>) {
+    return branch_free_exp(x);
+  } else {
+    using std::exp;
+    return exp(x);
+  }
+}
+
+/// The sign bit (as std::signbit, which does not vectorise): true for -0.
+template <class T>
+DBM_INLINE bool sign_bit(const T& x) {
+  if constexpr (std::is_floating_point_v<T>) {
+    return bit_cast_value<typename float_bits<T>::integer>(x) < 0;
+  } else {
+    return sign_bit(x.value());
+  }
 }
 
 }  // namespace detail

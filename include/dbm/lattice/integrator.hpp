@@ -1,4 +1,4 @@
-// dbm — the reference lattice integrator (DESIGN.md section 9; paper 2.1).
+// dbm — the reference lattice integrator (docs/model.md section 8; paper 2.1).
 //
 // Velocity Verlet for translation and rotation of spherical-inertia elements
 // bonded by damaging beams (update_beams over arrays, beam_arrays.hpp), with
@@ -47,7 +47,7 @@
 namespace dbm {
 namespace lattice {
 
-/// What to do with a beam whose damage law would snap back (DESIGN 7): its
+/// What to do with a beam whose damage law would snap back (docs/model.md section 6): its
 /// fracture energy G_f,I* = (A / A_voronoi) G_f,I is below the elastic energy
 /// at the peak, which happens to beams on large Voronoi faces and to long beams.
 enum class snap_back_policy {
@@ -274,7 +274,8 @@ public:
   // ---- checkpoint and restart -------------------------------------------------
 
   /// Format version of the checkpoint files this build writes and reads.
-  static constexpr std::uint32_t checkpoint_version = 1;
+  /// Version 2: the beam state as the kernel's field list (the broken flag a T).
+  static constexpr std::uint32_t checkpoint_version = 2;
 
   /// Writes the state (elements, beams' damage, step, time, energies, group
   /// motions) to path: to path + ".tmp", then renamed, so an interruption never
@@ -295,11 +296,10 @@ public:
     for (double v : {time_, external_work_, damping_work_, initial_energy_}) put_value(payload, v);
     for (const auto* a : {&position_, &velocity_, &omega_, &force_, &torque_}) put_array(payload, *a);
     for (const auto& q : orientation_) put(payload, q.coeffs().data(), 4 * sizeof(T));
-    for (const auto& b : beams_) {
-      put_value(payload, b.damage.one_minus_D);
-      put_value(payload, std::uint8_t(b.damage.broken));
-      put_value(payload, b.dissipated_I);
-      put_value(payload, b.dissipated_II);
+    // Each beam's state, field by field of the kernel's field list (beam_kernel.hpp).
+    for (std::size_t k = 0; k < beams_.size(); ++k) {
+      const beam_state<T> s = arrays_.state(k);
+      for_each_field(s, [&](const char*, const T& v) { put_value(payload, v); });
     }
     for (const auto& g : groups_) {
       put(payload, g.current.data(), sizeof g.current);
@@ -367,12 +367,10 @@ public:
     for (auto& q : orientation_) get(buf, at, q.coeffs().data(), 4 * sizeof(T));
     // Every beam's state is overwritten in both copies: nothing to synchronise.
     for (std::size_t k = 0; k < beams_.size(); ++k) {
-      auto& b = beams_[k];
-      b.damage.one_minus_D = get_value<T>(buf, at);
-      b.damage.broken = get_value<std::uint8_t>(buf, at) != 0;
-      b.dissipated_I = get_value<T>(buf, at);
-      b.dissipated_II = get_value<T>(buf, at);
-      arrays_.set_state(k, b);
+      beam_state<T> s;
+      for_each_field(s, [&](const char*, T& v) { v = get_value<T>(buf, at); });
+      arrays_.set_state(k, s);
+      set_kernel_state(beams_[k], s);
     }
     beams_stale_ = false;
     for (auto& g : groups_) {
@@ -538,29 +536,8 @@ private:
         if (gr.velocity[d]) gr.current[d] = gr.velocity[d](t);
   }
 
-  /// exp(dt w / 2) as a unit quaternion: rotation by |w| dt about w.
-  Eigen::Quaternion<T> rotation_increment(const vec3<T>& w) const {
-    using std::cos;
-    using std::sin;
-    using std::sqrt;
-    const T n2 = w.squaredNorm();
-    const T n = sqrt(n2);
-    const T half = T(0.5) * dt_ * n;
-    // sin(half) / n = dt/2 sinc(half).  A step turns an element by far less
-    // than 0.01 rad, where the Taylor series to half^8 are exact to rounding
-    // (next terms half^10 / 10! < 3e-27 and half^10 / 11!) and avoid both 0/0
-    // and the two libm calls, which were most of the element update's cost.
-    if (half < T(1e-2)) {
-      const T h2 = half * half;
-      auto by = [h2](int k) { return h2 * (T(1) / T(k)); };  // folded: no division
-      const T c = T(1) - by(2) * (T(1) - by(12) * (T(1) - by(30) * (T(1) - by(56))));
-      const T sinc = T(1) - by(6) * (T(1) - by(20) * (T(1) - by(42) * (T(1) - by(72))));
-      const T s = T(0.5) * dt_ * sinc;
-      return Eigen::Quaternion<T>(c, s * w.x(), s * w.y(), s * w.z());
-    }
-    const T s = sin(half) / n;
-    return Eigen::Quaternion<T>(cos(half), s * w.x(), s * w.y(), s * w.z());
-  }
+  /// exp(dt w / 2) (dbm::rotation_increment).
+  Eigen::Quaternion<T> rotation_increment(const vec3<T>& w) const { return dbm::rotation_increment(w, dt_); }
 
   void kick(T h) {
     const int n = element_count();
@@ -770,7 +747,7 @@ private:
   }
   std::size_t payload_size() const {
     const std::size_t n = std::size_t(element_count()), nb = std::size_t(beam_count());
-    return 4 + 4 * 8 + 8 + 4 * 8 + n * (15 + 4) * sizeof(T) + nb * (3 * sizeof(T) + 1) +
+    return 4 + 4 * 8 + 8 + 4 * 8 + n * (15 + 4) * sizeof(T) + nb * beam_state<T>::count * sizeof(T) +
            std::size_t(group_count()) * 12 * sizeof(double);
   }
   /// The lattice a checkpoint belongs to: topology, rest geometry, moduli, masses, dt.
@@ -778,10 +755,11 @@ private:
     std::string b;
     put_value(b, dt_);
     for (const auto& m : mass_) put_value(b, m);
+    // Every beam's indices and every constant of the kernel's field list.
     for (const auto& x : beams_) {
-      put_value(b, x.bond.i), put_value(b, x.bond.j), put_value(b, x.bond.props.L0);
-      put_value(b, x.bond.props.radius), put_value(b, x.bond.props.E0), put_value(b, x.A_voronoi);
-      put_value(b, x.modes.G_f_I), put_value(b, x.modes.delta_e_I), put_value(b, x.damage_factor);
+      put_value(b, x.bond.i), put_value(b, x.bond.j);
+      const beam_constants<T> c = kernel_constants(x);
+      for_each_field(c, [&](const char*, const T& v) { put_value(b, v); });
     }
     return checksum(b.data(), b.size());
   }

@@ -1,0 +1,353 @@
+// dbm — the per-beam DBM kernel, written once (paper section 2.5, fig. 4):
+//
+//   kinematics -> undamaged forces -> pseudo modes -> mixed mode -> damage
+//   (initiation, evolution, cut-off) -> degraded forces (1 - D) -> closure
+//   -> world loads
+//
+// as stages on plain structs of one scalar type (beam.hpp, pseudo_modes.hpp,
+// mixed_mode.hpp, damage_law.hpp, closure.hpp), composed here by beam_step().
+// Both entry points call it: update_beam() (beam_update.hpp) for one beam, in
+// the Eigen types of a host's loop, and update_beams() (beam_arrays.hpp) over a
+// structure of arrays, where the compiler vectorises it.  Same function, same
+// arithmetic: the two give the same bits (tests/unit/test_beam_kernel.cpp).
+//
+// The stages contain no branch: every case is computed and chosen by
+// detail::select, and atan2, exp, sqrt come from the scalar layer of
+// detail/branch_free_math.hpp (branch-free for float and double, std:: for
+// other scalars such as Eigen's AutoDiffScalar).
+//
+// The effects simulated are chosen at compile time with dbm::model<Effects,
+// Rule>: an effect that is off is not in the compiled kernel (if constexpr),
+// and the constants it would read are never loaded, so a scene pays only for
+// what it uses.
+#pragma once
+
+#include <dbm/beam.hpp>
+#include <dbm/closure.hpp>
+#include <dbm/curvilinear.hpp>
+#include <dbm/damage_law.hpp>
+#include <dbm/detail/branch_free_math.hpp>
+#include <dbm/error.hpp>
+#include <dbm/mixed_mode.hpp>
+#include <dbm/pseudo_modes.hpp>
+
+#include <cstddef>
+#include <string>
+
+namespace dbm {
+
+/// Effects of the model, combined with |.
+namespace effect {
+inline constexpr unsigned none = 0;
+inline constexpr unsigned damage = 1u << 0;   ///< the damage law (else elastic beams)
+inline constexpr unsigned mode_II = 1u << 1;  ///< curvilinear part of mode II* (shear, bending)
+inline constexpr unsigned torsion = 1u << 2;  ///< torsion in mode II*
+inline constexpr unsigned closure = 1u << 3;  ///< unilateral effect (eq 13-14)
+inline constexpr unsigned all = damage | mode_II | torsion | closure;
+// Scene effects, used by an integrator (dbm::lattice), ignored by the kernel:
+inline constexpr unsigned damping = 1u << 4;  ///< local numerical damping of the element motion
+inline constexpr unsigned planar = 1u << 5;   ///< 2D scene: out-of-plane motion locked
+/// Per-beam corrective factor F_D in [0, 1] on the damage (paper section 4,
+/// Fig. 23): D = F_D D_law.  Not part of `all` (the paper's model of section 2).
+inline constexpr unsigned damage_factor = 1u << 6;
+/// Closure whose transverse restore engages over a closing depth, from an
+/// energy (closure.hpp, closure_depth_factor), instead of the paper's switch at
+/// L = L0.  Not part of `all`: an extension, for scenes where the switch pumps
+/// energy (docs/model.md section 7).
+inline constexpr unsigned smooth_closure = 1u << 7;
+inline constexpr unsigned known = all | damping | planar | damage_factor | smooth_closure;
+}  // namespace effect
+
+/// Compile-time model: which effects, and which curvilinear rule.  Mode II*,
+/// torsion and closure only act on damage, so they are off without it.
+/// Without effect::damage the kernel neither reads nor writes the damage state
+/// (1 - D, broken, dissipated energies): every beam is the elastic
+/// Euler-Bernoulli beam of modulus E0, whatever its state says.
+template <unsigned Effects = effect::all, class CurvilinearRule = curvilinear::default_rule>
+struct model {
+  static_assert((Effects & ~effect::known) == 0, "dbm::model: unknown effect bit");
+  static constexpr unsigned effects = Effects;
+  static constexpr bool damage = (Effects & effect::damage) != 0;
+  static constexpr bool mode_II = damage && (Effects & effect::mode_II) != 0;
+  static constexpr bool torsion = damage && (Effects & effect::torsion) != 0;
+  static constexpr bool closure = damage && (Effects & effect::closure) != 0;
+  static constexpr bool damage_factor = damage && (Effects & effect::damage_factor) != 0;
+  static constexpr bool smooth_closure = closure && (Effects & effect::smooth_closure) != 0;
+  /// Closing depth of the transverse restore, in units of delta_e,I (0: the switch).
+  static constexpr double closure_depth = smooth_closure ? closure_depth_factor : 0.0;
+  static constexpr bool damping = (Effects & effect::damping) != 0;
+  static constexpr bool planar = (Effects & effect::planar) != 0;
+  using curvilinear_rule = CurvilinearRule;
+};
+
+/// Everything a DEM code keeps per beam (the set-up record and the state).
+template <class T>
+struct damaging_beam {
+  beam_bond<T> bond;                  ///< element indices, rest geometry, stored end frames
+  T A_voronoi;                        ///< Voronoi face shared by the two elements
+  pseudo_mode_constants<T> modes;     ///< eq 5-9 constants, fixed at set-up
+  damage_state<T> damage;             ///< 1 - D and the broken flag
+  T dissipated_I{0};                  ///< energy dissipated in mode I* so far (energy unit)
+  T dissipated_II{0};                 ///< energy dissipated in mode II* so far
+  /// F_D in [0, 1] (paper section 4): D = F_D D_law; read only with
+  /// effect::damage_factor.  0 keeps the beam elastic (the loaded edges of
+  /// the Carpiuc plates), 1 is the plain law.
+  T damage_factor{1};
+};
+
+/// Set up a beam between elements i and j at their current states (rest
+/// length = current distance).  Validates every parameter (parameter_error); a
+/// snap-back law is reported with the element indices and the smallest
+/// admissible G_f_I.
+template <class T>
+damaging_beam<T> make_damaging_beam(int i, int j, const element_state<T>& e1,
+                                    const element_state<T>& e2, const T& E0, const T& nu,
+                                    const T& radius, const T& A_voronoi,
+                                    const damage_parameters<T>& params,
+                                    shear_stiffness_form form = shear_stiffness_form::euler_bernoulli) {
+  damaging_beam<T> b;
+  b.bond = make_beam_bond(i, j, e1, e2, E0, nu, radius);
+  detail::require_positive("A_voronoi", A_voronoi);
+  b.A_voronoi = A_voronoi;
+  const beam_section<T> s{b.bond.props.L0, radius, E0, nu, A_voronoi};
+  try {
+    b.modes = make_pseudo_mode_constants(s, params, form);
+  } catch (const parameter_error& e) {
+    throw parameter_error(e.name(), e.value(), e.admissible(),
+                          "(beam " + std::to_string(i) + "-" + std::to_string(j) +
+                              "): " + std::string(e.what()));
+  }
+  return b;
+}
+
+// ---- the one field list ------------------------------------------------------------
+// What the kernel reads per beam (constants) and reads and writes (state), one
+// T each.  It drives beam_constants and beam_state below, the structure of
+// arrays (beam_arrays.hpp: push, get, set, bytes per beam), the integrator's
+// checkpoint payload and fingerprint, and the LAMMPS coupling's per-atom slots.
+// Adding a field is one line here (and its value in kernel_constants()).
+//   r1*, r2*          rest frames of the two ends (w, x, y, z; beam_bond)
+//   L0                rest length
+//   EA_L0, EI2_L0, GJ_L0   E0 A / L0, 2 E0 I / L0, G J / L0 (section_stiffness)
+//   K_I ... radius    pseudo-mode constants of eq 5-9 (pseudo_mode_constants)
+//   K_closure         E0 A_voronoi / L0: K_closure of eq 14 is D times this
+//   damage_factor     F_D (paper section 4), read only with effect::damage_factor
+//   one_minus_D, broken (0 or 1, a T so that it is selected like the rest),
+//   dissipated_I, dissipated_II   the state
+#define DBM_BEAM_CONSTANT_FIELDS(X)                                                        \
+  X(r1w) X(r1x) X(r1y) X(r1z) X(r2w) X(r2x) X(r2y) X(r2z)                                  \
+  X(L0)                                                                                    \
+  X(EA_L0) X(EI2_L0) X(GJ_L0)                                                              \
+  X(K_I) X(K_shear) X(K_bending) X(K_torsion) X(delta_e_I) X(delta_e_II) X(G_f_I) X(G_f_II) \
+  X(radius)                                                                                \
+  X(K_closure)                                                                             \
+  X(damage_factor)
+#define DBM_BEAM_STATE_FIELDS(X) X(one_minus_D) X(broken) X(dissipated_I) X(dissipated_II)
+
+#define DBM_DETAIL_DECLARE_FIELD(name) T name;
+#define DBM_DETAIL_COUNT_FIELD(name) +1
+#define DBM_DETAIL_VISIT_FIELD(name) f(#name, s.name);
+
+/// The per-beam constants the kernel reads (the field list above).
+template <class T>
+struct beam_constants {
+  DBM_BEAM_CONSTANT_FIELDS(DBM_DETAIL_DECLARE_FIELD)
+  static constexpr std::size_t count = 0 DBM_BEAM_CONSTANT_FIELDS(DBM_DETAIL_COUNT_FIELD);
+};
+
+/// The per-beam state the kernel reads and writes.
+template <class T>
+struct beam_state {
+  DBM_BEAM_STATE_FIELDS(DBM_DETAIL_DECLARE_FIELD)
+  static constexpr std::size_t count = 0 DBM_BEAM_STATE_FIELDS(DBM_DETAIL_COUNT_FIELD);
+};
+
+/// f(name, field) for every field of a beam_constants or beam_state, in the
+/// list's order (const or not).
+template <class T, class F>
+void for_each_field(beam_constants<T>& s, F&& f) {
+  DBM_BEAM_CONSTANT_FIELDS(DBM_DETAIL_VISIT_FIELD)
+}
+template <class T, class F>
+void for_each_field(const beam_constants<T>& s, F&& f) {
+  DBM_BEAM_CONSTANT_FIELDS(DBM_DETAIL_VISIT_FIELD)
+}
+template <class T, class F>
+void for_each_field(beam_state<T>& s, F&& f) {
+  DBM_BEAM_STATE_FIELDS(DBM_DETAIL_VISIT_FIELD)
+}
+template <class T, class F>
+void for_each_field(const beam_state<T>& s, F&& f) {
+  DBM_BEAM_STATE_FIELDS(DBM_DETAIL_VISIT_FIELD)
+}
+
+#undef DBM_DETAIL_VISIT_FIELD
+#undef DBM_DETAIL_COUNT_FIELD
+#undef DBM_DETAIL_DECLARE_FIELD
+
+/// The kernel's constants of a beam set up by make_damaging_beam().
+template <class T>
+beam_constants<T> kernel_constants(const damaging_beam<T>& b) {
+  const beam_properties<T>& p = b.bond.props;
+  const pseudo_mode_constants<T>& m = b.modes;
+  const section_stiffness<T> s = stiffness_of(p);
+  beam_constants<T> c;
+  c.r1w = b.bond.rest_frame_1.w(), c.r1x = b.bond.rest_frame_1.x();
+  c.r1y = b.bond.rest_frame_1.y(), c.r1z = b.bond.rest_frame_1.z();
+  c.r2w = b.bond.rest_frame_2.w(), c.r2x = b.bond.rest_frame_2.x();
+  c.r2y = b.bond.rest_frame_2.y(), c.r2z = b.bond.rest_frame_2.z();
+  c.L0 = p.L0;
+  c.EA_L0 = s.EA_L0, c.EI2_L0 = s.EI2_L0, c.GJ_L0 = s.GJ_L0;
+  c.K_I = m.K_I, c.K_shear = m.K_shear, c.K_bending = m.K_bending, c.K_torsion = m.K_torsion;
+  c.delta_e_I = m.delta_e_I, c.delta_e_II = m.delta_e_II, c.G_f_I = m.G_f_I, c.G_f_II = m.G_f_II;
+  c.radius = m.radius;
+  c.K_closure = closure_stiffness(T(1), p.E0, b.A_voronoi, p.L0);
+  c.damage_factor = b.damage_factor;
+  return c;
+}
+
+/// The kernel's state of a beam.
+template <class T>
+beam_state<T> kernel_state(const damaging_beam<T>& b) {
+  return beam_state<T>{b.damage.one_minus_D, b.damage.broken ? T(1) : T(0), b.dissipated_I,
+                       b.dissipated_II};
+}
+
+/// Writes a kernel state back into a beam.
+template <class T>
+void set_kernel_state(damaging_beam<T>& b, const beam_state<T>& s) {
+  b.damage.one_minus_D = s.one_minus_D;
+  b.damage.broken = s.broken != T(0);
+  b.dissipated_I = s.dissipated_I;
+  b.dissipated_II = s.dissipated_II;
+}
+
+/// What one step of the kernel computed: the loads (force on element 1, on
+/// element 2 it is the opposite; moments on each end; world frame) and, with
+/// effect::damage, the intermediate values (zero without it).
+template <class T>
+struct beam_step_result {
+  T force_1[3], moment_1[3], moment_2[3];
+  pseudo_mode_openings<T> openings{};
+  mixed_mode_state<T> mixed{};
+  beam_energy<T> undamaged_energy{};  ///< stored energy with modulus E0
+};
+
+namespace detail {
+
+template <class T>
+DBM_INLINE beam_kinematics<T> kinematics_of(const beam_constants<T>& c, const T* x1, const T* q1,
+                                            const T* x2, const T* q2) {
+  const T r1[4] = {c.r1w, c.r1x, c.r1y, c.r1z}, r2[4] = {c.r2w, c.r2x, c.r2y, c.r2z};
+  return kinematics(c.L0, r1, r2, x1, q1, x2, q2);
+}
+
+template <class T>
+DBM_INLINE section_stiffness<T> stiffness_of(const beam_constants<T>& c) {
+  return section_stiffness<T>{c.EA_L0, c.EI2_L0, c.GJ_L0};
+}
+
+template <class T>
+DBM_INLINE pseudo_mode_constants<T> mode_constants_of(const beam_constants<T>& c) {
+  pseudo_mode_constants<T> m;
+  m.K_I = c.K_I, m.K_shear = c.K_shear, m.K_bending = c.K_bending, m.K_torsion = c.K_torsion;
+  m.delta_e_I = c.delta_e_I, m.delta_e_II = c.delta_e_II, m.G_f_I = c.G_f_I, m.G_f_II = c.G_f_II;
+  m.radius = c.radius;
+  return m;
+}
+
+/// The closure stage for the model (zero without effect::closure).
+template <class Model, class T>
+DBM_INLINE closure_terms<T> closure_of(const beam_constants<T>& c, const T& one_minus_D, bool broken,
+                                       const beam_kinematics<T>& k, const T& transverse_energy) {
+  if constexpr (Model::closure) {
+    const T D = T(1) - one_minus_D;
+    if constexpr (Model::smooth_closure) {
+      const T inv_dc = T(1) / (T(closure_depth_factor) * c.delta_e_I);
+      return closure_step<true>(D, broken, c.K_closure, k.elongation, transverse_energy, inv_dc);
+    } else {
+      return closure_step<false>(D, broken, c.K_closure, k.elongation, transverse_energy, T(0));
+    }
+  } else {
+    return closure_terms<T>{T(0), T(0), T(0)};
+  }
+}
+
+}  // namespace detail
+
+/// One step of one beam: loads from the two elements' positions x (3 values)
+/// and unit quaternions q (x, y, z, w), and the state s advanced.  The single
+/// source of the per-beam model; update_beam() and update_beams() are load,
+/// beam_step, store.  Preconditions: unit quaternions, distinct positions.
+template <class Model, class T>
+DBM_INLINE beam_step_result<T> beam_step(const beam_constants<T>& c, beam_state<T>& s, const T* x1,
+                                         const T* q1, const T* x2, const T* q2) {
+  using std::abs;
+  beam_step_result<T> r;
+  // Stages 1-2: kinematics, undamaged forces.
+  const detail::beam_kinematics<T> k = detail::kinematics_of(c, x1, q1, x2, q2);
+  const section_stiffness<T> stiff = detail::stiffness_of(c);
+  const beam_local_forces<T> f0 = detail::undamaged_forces(stiff, k);
+  T s_N = T(1), s_t = T(1), N_add = T(0);  // N = s_N N0 + N_add; the rest times s_t
+  if constexpr (Model::damage) {
+    // Stage 3, damage: pseudo modes (eq 8-10), mixed mode (eq 11-12), the law
+    // (eq 2-4), and the energy it dissipates: dD times the undamaged stored
+    // energy, split into its axial (I*) and transverse (II*) parts.
+    T delta_sb(0), theta_t(0);
+    if constexpr (Model::mode_II)
+      delta_sb = curvilinear_excess<typename Model::curvilinear_rule>(k.L, k.slopes);
+    if constexpr (Model::torsion) theta_t = k.theta_t;
+    const T shear_force = abs(f0.F_y) + abs(f0.F_z);
+    const T bending_force = T(0.5) * (abs(f0.M_y1) + abs(f0.M_y2) + abs(f0.M_z1) + abs(f0.M_z2)) * k.inv_L;
+    const pseudo_mode_constants<T> mc = detail::mode_constants_of(c);
+    r.openings = pseudo_modes(mc, k.elongation, delta_sb, theta_t, shear_force, bending_force);
+    r.mixed = mixed_mode(mc, r.openings);
+    const T omd_before = s.one_minus_D;
+    T omd = omd_before;
+    bool broken = s.broken != T(0);
+    detail::damage_step<Model::damage_factor>(omd, broken, r.mixed, c.damage_factor);
+    r.undamaged_energy = detail::energy_split(stiff, k);
+    const T transverse = r.undamaged_energy.bending + r.undamaged_energy.torsion;
+    const T dD = omd_before - omd;
+    s.dissipated_I += dD * r.undamaged_energy.axial;
+    s.dissipated_II += dD * transverse;
+    s.one_minus_D = omd;
+    s.broken = detail::select(broken, T(1), T(0));
+    // Stage 4: degraded forces (eq 1), plus closure when compressed (eq 13-14).
+    s_N = omd;
+    s_t = omd;
+    if constexpr (Model::closure) {
+      const detail::closure_terms<T> cl = detail::closure_of<Model>(c, omd, broken, k, transverse);
+      N_add = cl.normal_force;
+      s_t = omd + cl.transverse_factor;
+    }
+  }
+  // Stage 5: world loads.
+  const beam_local_forces<T> f{s_N * f0.N + N_add, s_t * f0.F_y,  s_t * f0.F_z,  s_t * f0.M_x,
+                               s_t * f0.M_y1,      s_t * f0.M_z1, s_t * f0.M_y2, s_t * f0.M_z2};
+  detail::world_loads(f, k, r.force_1, r.moment_1, r.moment_2);
+  return r;
+}
+
+/// Elastic energy the beam of constants c and state s stores in the state
+/// (x, q) of its elements, consistent with the loads beam_step<Model> returns
+/// for that damage state: (1 - D) times the undamaged energy plus the
+/// closure's part when compressed (the restored transverse share and the
+/// Voronoi-face spring D K0 (L - L0)^2 / 2).  Without effect::damage: the
+/// undamaged energy.
+template <class Model, class T>
+T beam_stored_energy(const beam_constants<T>& c, const beam_state<T>& s, const T* x1, const T* q1,
+                     const T* x2, const T* q2) {
+  const detail::beam_kinematics<T> k = detail::kinematics_of(c, x1, q1, x2, q2);
+  const beam_energy<T> e = detail::energy_split(detail::stiffness_of(c), k);
+  if constexpr (!Model::damage) {
+    return e.total();
+  } else {
+    const T omd = s.one_minus_D;
+    const detail::closure_terms<T> cl =
+        detail::closure_of<Model>(c, omd, s.broken != T(0), k, T(e.bending + e.torsion));
+    return omd * e.total() + cl.energy;
+  }
+}
+
+}  // namespace dbm

@@ -1,0 +1,498 @@
+// The per-beam kernel (beam_kernel.hpp) through every entry point:
+//  1. update_beam and update_beams give the same bits (loads, 1 - D, broken,
+//     dissipated energies) for every effect combination, broken beams
+//     included, along histories to rupture and at large twists and tilts.
+//     This suite is built with -ffp-contract=off and the vectorising flags
+//     (tests/CMakeLists.txt), so update_beams runs its vector loop.
+//  2. One contract suite over {update_beam, update_beams with n = 1 and
+//     n = 4097, the LAMMPS slot path} x {float, double}: rigid-motion
+//     invariance at any rotation, balance of forces and moments, zero work
+//     over a closed elastic path, damage never decreasing, the energy
+//     identity, no NaN from finite input.
+#include <dbm/beam_arrays.hpp>
+#include <dbm/beam_update.hpp>
+
+#include "../../coupling/lammps/beam_slots.hpp"
+#include "support.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <random>
+#include <vector>
+
+namespace {
+
+namespace fx = dbm::effect;
+template <class T>
+using V = Eigen::Matrix<T, 3, 1>;
+template <class T>
+using Q = Eigen::Quaternion<T>;
+
+template <class T>
+bool same_bits(T a, T b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+/// Random beams between random element pairs and per-step motions that take
+/// them from elastic through softening to rupture (and compression).
+template <class T>
+struct history {
+  std::vector<dbm::damaging_beam<T>> beams;
+  std::vector<dbm::element_state<T>> start;        // element 2k, 2k+1 at rest
+  std::vector<V<T>> stretch;                       // per-step motion of element 2k+1
+  std::vector<Q<T>> turn1, turn2;                  // per-step rotations of both
+
+  explicit history(int n, unsigned seed = 5) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const auto params = dbm::make_damage_parameters(T(50), T(8e-5), T(8));
+    for (int k = 0; k < n; ++k) {
+      const V<T> axis = V<T>(T(u(rng)), T(u(rng)), T(u(rng))).normalized();
+      // Some pairs along -x exactly and along the axes: the frame's special cases.
+      const V<T> dir = k % 17 == 0 ? V<T>(-1, 0, 0) : (k % 13 == 0 ? V<T>(0, 0, 1) : axis);
+      const dbm::element_state<T> a{V<T>(T(u(rng)), T(u(rng)), T(u(rng))) * T(0.03),
+                                    Q<T>(Eigen::AngleAxis<T>(T(3 * u(rng)), axis))};
+      const dbm::element_state<T> b{a.position + T(3.6e-3) * dir,
+                                    Q<T>(Eigen::AngleAxis<T>(T(3 * u(rng)), axis.unitOrthogonal()))};
+      beams.push_back(dbm::make_damaging_beam(2 * k, 2 * k + 1, a, b, T(189.5e9), T(0.3),
+                                              T(1.08e-3), T(9.5e-6), params));
+      beams.back().damage_factor = k % 4 == 0 ? T(0) : (k % 4 == 1 ? T(0.5) : T(1));
+      start.push_back(a);
+      start.push_back(b);
+      const T de = beams.back().modes.delta_e_I;
+      const V<T> side = dir.unitOrthogonal();
+      stretch.push_back((dir * T(u(rng) + 0.3) + side * T(0.5 * u(rng))) * T(de));
+      turn1.push_back(Q<T>(Eigen::AngleAxis<T>(T(2e-4 * u(rng)), V<T>(T(u(rng)), T(u(rng)), T(u(rng))).normalized())));
+      turn2.push_back(Q<T>(Eigen::AngleAxis<T>(T(2e-4 * u(rng)), dir)) *
+                      Q<T>(Eigen::AngleAxis<T>(T(2e-4 * u(rng)), side)));
+    }
+  }
+  void advance(std::vector<dbm::element_state<T>>& e) const {
+    for (std::size_t k = 0; k < beams.size(); ++k) {
+      e[2 * k + 1].position += stretch[k];
+      e[2 * k].orientation = (turn1[k] * e[2 * k].orientation).normalized();
+      e[2 * k + 1].orientation = (turn2[k] * e[2 * k + 1].orientation).normalized();
+    }
+  }
+};
+
+template <class T>
+void flatten(const std::vector<dbm::element_state<T>>& e, std::vector<T>& pos, std::vector<T>& quat) {
+  pos.resize(3 * e.size()), quat.resize(4 * e.size());
+  for (std::size_t i = 0; i < e.size(); ++i) {
+    for (int c = 0; c < 3; ++c) pos[3 * i + c] = e[i].position[c];
+    for (int c = 0; c < 4; ++c) quat[4 * i + c] = e[i].orientation.coeffs()[c];
+  }
+}
+
+template <class T, class Model>
+void compare_bits(const history<T>& h, int* broken_seen) {
+  const int n = int(h.beams.size());
+  std::vector<dbm::damaging_beam<T>> ref = h.beams;
+  dbm::beam_arrays<T> arr;
+  for (const auto& b : h.beams) arr.push_back(b);
+  dbm::beam_load_arrays<T> out;
+  out.resize(arr.size());
+  std::vector<dbm::element_state<T>> e = h.start;
+  std::vector<T> pos, quat;
+  long mismatches = 0;
+  for (int step = 0; step < 24; ++step) {
+    h.advance(e);
+    flatten(e, pos, quat);
+    dbm::update_beams<Model>(arr, 0, arr.size(), pos.data(), quat.data(), out);
+    for (int k = 0; k < n; ++k) {
+      const auto r = dbm::update_beam<Model>(ref[k], e[2 * k], e[2 * k + 1]);
+      const T mine[] = {out.fx[k],  out.fy[k],  out.fz[k],  out.m1x[k], out.m1y[k], out.m1z[k],
+                        out.m2x[k], out.m2y[k], out.m2z[k], arr.one_minus_D[k], arr.broken[k],
+                        arr.dissipated_I[k], arr.dissipated_II[k]};
+      const T theirs[] = {r.loads.force_1.x(),  r.loads.force_1.y(),  r.loads.force_1.z(),
+                          r.loads.moment_1.x(), r.loads.moment_1.y(), r.loads.moment_1.z(),
+                          r.loads.moment_2.x(), r.loads.moment_2.y(), r.loads.moment_2.z(),
+                          ref[k].damage.one_minus_D, ref[k].damage.broken ? T(1) : T(0),
+                          ref[k].dissipated_I, ref[k].dissipated_II};
+      for (int c = 0; c < 13; ++c) mismatches += !same_bits(mine[c], theirs[c]);
+    }
+  }
+  for (int k = 0; k < n; ++k) *broken_seen += ref[k].damage.broken;
+  INFO("model effects " << Model::effects);
+  CHECK(mismatches == 0);
+}
+
+template <class T>
+void compare_all_bits() {
+  const history<T> h(2000);
+  int broken = 0;
+  compare_bits<T, dbm::model<fx::none>>(h, &broken);
+  compare_bits<T, dbm::model<fx::damage>>(h, &broken);
+  compare_bits<T, dbm::model<fx::damage | fx::mode_II>>(h, &broken);
+  compare_bits<T, dbm::model<fx::damage | fx::torsion>>(h, &broken);
+  compare_bits<T, dbm::model<fx::damage | fx::closure>>(h, &broken);
+  compare_bits<T, dbm::model<>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all, dbm::curvilinear::gauss_legendre<5>>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all | fx::damage_factor>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all | fx::smooth_closure>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all | fx::smooth_closure | fx::damage_factor>>(h, &broken);
+  // The histories do reach rupture (and then keep going: broken beams compared too).
+  CHECK(broken > 2000);
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("update_beams and update_beam give the same bits along histories to rupture", T, float,
+                   double) {
+  compare_all_bits<T>();
+}
+
+// The frame's special cases: twists beyond 90 degrees, tilts past the slope cap
+// and end axes pointing backwards; beams flagged broken under every model,
+// with and without damage (without effect::damage the state is not read: an
+// elastic beam, in both entry points).
+TEST_CASE_TEMPLATE("update_beams and update_beam give the same bits at large twists, tilts, broken beams", T,
+                   float, double) {
+  const auto params = dbm::make_damage_parameters(T(50), T(8e-5), T(8));
+  const T L0 = T(3.6e-3);
+  const dbm::element_state<T> a{V<T>(0, 0, 0), Q<T>::Identity()};
+  const dbm::element_state<T> b{V<T>(L0, 0, 0), Q<T>::Identity()};
+  const auto rest = dbm::make_damaging_beam(0, 1, a, b, T(189.5e9), T(0.3), T(1.08e-3), T(9.5e-6), params);
+  const double pi = 3.14159265358979323846, deg = pi / 180;
+  const double twists[] = {-179, -135, -91, -90.001, -89.999, -45, 0, 45, 89.999, 90.001, 91, 135, 179};
+  const double tilts[] = {0, 0.3, 1.5, 2.5, 3.1, pi};
+  long cases = 0, mismatches = 0;
+  auto check_model = [&](auto model_tag, bool broken) {
+    using Model = decltype(model_tag);
+    for (double tw : twists)
+      for (double ti : tilts)
+        for (T stretch : {T(0.999), T(1.00001)}) {
+          const dbm::element_state<T> a2{a.position, Q<T>(Eigen::AngleAxis<T>(T(ti), V<T>(0, 1, 0)))};
+          const dbm::element_state<T> b2{V<T>(L0 * stretch, T(1e-6), 0),
+                                         Q<T>(Eigen::AngleAxis<T>(T(tw * deg), V<T>(1, 0, 0)))};
+          auto beam = rest;
+          if (broken) beam.damage.broken = true, beam.damage.one_minus_D = 0;
+          dbm::beam_arrays<T> arr;
+          arr.push_back(beam);
+          dbm::beam_load_arrays<T> out;
+          out.resize(1);
+          std::vector<T> pos, quat;
+          flatten(std::vector<dbm::element_state<T>>{a2, b2}, pos, quat);
+          dbm::update_beams<Model>(arr, 0, 1, pos.data(), quat.data(), out);
+          const auto r = dbm::update_beam<Model>(beam, a2, b2);
+          const T mine[] = {out.fx[0], out.fy[0], out.fz[0], out.m1x[0], out.m1y[0], out.m1z[0],
+                            out.m2x[0], out.m2y[0], out.m2z[0], arr.one_minus_D[0], arr.broken[0]};
+          const T theirs[] = {r.loads.force_1.x(),  r.loads.force_1.y(),  r.loads.force_1.z(),
+                              r.loads.moment_1.x(), r.loads.moment_1.y(), r.loads.moment_1.z(),
+                              r.loads.moment_2.x(), r.loads.moment_2.y(), r.loads.moment_2.z(),
+                              beam.damage.one_minus_D, beam.damage.broken ? T(1) : T(0)};
+          for (int c = 0; c < 11; ++c) mismatches += !same_bits(mine[c], theirs[c]);
+          REQUIRE(r.loads.force_1.allFinite());
+          REQUIRE(r.loads.moment_1.allFinite());
+          if (broken && Model::damage) {
+            // A broken beam: no beam load; with closure a normal push when compressed.
+            CHECK(r.loads.moment_1.norm() == 0);
+            const bool pushes = Model::closure && stretch < 1;
+            CHECK((r.loads.force_1.norm() > 0) == pushes);
+          }
+          if (broken && !Model::damage) CHECK(r.loads.force_1.norm() > 0);  // the elastic beam
+          ++cases;
+        }
+  };
+  for (bool broken : {false, true}) {
+    check_model(dbm::model<fx::none>{}, broken);
+    check_model(dbm::model<fx::damage>{}, broken);
+    check_model(dbm::model<>{}, broken);
+    check_model(dbm::model<fx::all | fx::smooth_closure | fx::damage_factor>{}, broken);
+  }
+  MESSAGE(cases << " cases");
+  CHECK(mismatches == 0);
+}
+
+// ---- the contract suite over every entry point -----------------------------------
+
+namespace {
+
+template <class T>
+struct loads {
+  V<T> f1, m1, m2;
+};
+
+/// update_beam, one beam at a time.
+struct via_update_beam {
+  static constexpr const char* name = "update_beam";
+  template <class Model, class T>
+  static void step(std::vector<dbm::damaging_beam<T>>& beams, const std::vector<dbm::element_state<T>>& e,
+                   std::vector<loads<T>>& out) {
+    out.resize(beams.size());
+    for (std::size_t k = 0; k < beams.size(); ++k) {
+      const auto& b = beams[k];
+      const auto r = dbm::update_beam<Model>(beams[k], e[b.bond.i], e[b.bond.j]);
+      out[k] = {r.loads.force_1, r.loads.moment_1, r.loads.moment_2};
+    }
+  }
+};
+
+/// update_beams over arrays of Pad beams (Pad = 1: one call per beam; else
+/// the batch repeated up to Pad beams, one call, so that the vector loop and
+/// its remainder both run).
+template <int Pad>
+struct via_update_beams {
+  static constexpr const char* name = Pad == 1 ? "update_beams n = 1" : "update_beams n = 4097";
+  template <class Model, class T>
+  static void step(std::vector<dbm::damaging_beam<T>>& beams, const std::vector<dbm::element_state<T>>& e,
+                   std::vector<loads<T>>& out) {
+    std::vector<T> pos, quat;
+    flatten(e, pos, quat);
+    out.resize(beams.size());
+    const std::size_t n = beams.size();
+    const std::size_t calls = Pad == 1 ? n : 1, per_call = Pad == 1 ? 1 : std::max<std::size_t>(Pad, n);
+    for (std::size_t call = 0; call < calls; ++call) {
+      dbm::beam_arrays<T> arr;
+      for (std::size_t m = 0; m < per_call; ++m) arr.push_back(beams[(call + m) % n]);
+      dbm::beam_load_arrays<T> lo;
+      lo.resize(arr.size());
+      dbm::update_beams<Model>(arr, 0, arr.size(), pos.data(), quat.data(), lo);
+      for (std::size_t m = 0; m < std::min(per_call, n); ++m) {
+        const std::size_t k = (call + m) % n;
+        arr.get_state(m, beams[k]);
+        out[k] = {V<T>(lo.fx[m], lo.fy[m], lo.fz[m]), V<T>(lo.m1x[m], lo.m1y[m], lo.m1z[m]),
+                  V<T>(lo.m2x[m], lo.m2y[m], lo.m2z[m])};
+      }
+    }
+  }
+};
+
+/// The LAMMPS coupling's path: the beam packed into its per-atom slot, the
+/// kernel evaluated from the slot, the state read back from it.
+struct via_slots {
+  static constexpr const char* name = "LAMMPS slot";
+  template <class Model, class T>
+  static void step(std::vector<dbm::damaging_beam<T>>& beams, const std::vector<dbm::element_state<T>>& e,
+                   std::vector<loads<T>>& out) {
+    out.resize(beams.size());
+    T slot[dbm::lammps::beam_slot_width];
+    for (std::size_t k = 0; k < beams.size(); ++k) {
+      auto& b = beams[k];
+      dbm::lammps::pack_beam(b, slot);
+      const auto& e1 = e[b.bond.i];
+      const auto& e2 = e[b.bond.j];
+      const auto r = dbm::lammps::evaluate_slot<Model>(slot, e1.position.data(), e1.orientation.coeffs().data(),
+                                                       e2.position.data(), e2.orientation.coeffs().data());
+      dbm::set_kernel_state(b, dbm::lammps::slot_state(slot));
+      out[k] = {V<T>(r.force_1[0], r.force_1[1], r.force_1[2]), V<T>(r.moment_1[0], r.moment_1[1], r.moment_1[2]),
+                V<T>(r.moment_2[0], r.moment_2[1], r.moment_2[2])};
+    }
+  }
+};
+
+template <class T>
+double load_scale(const dbm::damaging_beam<T>& b) {
+  const auto& p = b.bond.props;
+  return double(p.E0 * p.area()) + double(p.E0 * p.second_moment() / (p.L0 * p.L0));
+}
+
+}  // namespace
+
+#define DBM_CONTRACT_ENTRIES                                                                          \
+  std::pair<float, via_update_beam>, std::pair<double, via_update_beam>,                              \
+      std::pair<float, via_update_beams<1>>, std::pair<double, via_update_beams<1>>,                  \
+      std::pair<float, via_update_beams<4097>>, std::pair<double, via_update_beams<4097>>,            \
+      std::pair<float, via_slots>, std::pair<double, via_slots>
+
+TEST_CASE_TEMPLATE("contract: rigid motions at any rotation move the loads with the pair", P,
+                   DBM_CONTRACT_ENTRIES) {
+  using T = typename P::first_type;
+  using E = typename P::second_type;
+  using Model = dbm::model<>;
+  INFO(std::string(E::name));
+  // Beams near the origin (the rounding of a rotated position is then small
+  // against the elongations), deformed, some damaged.
+  history<T> h(64, 11);
+  for (std::size_t k = 0; k < h.beams.size(); ++k) {
+    const V<T> shift = h.start[2 * k].position;
+    h.start[2 * k].position -= shift, h.start[2 * k + 1].position -= shift;
+  }
+  const std::vector<dbm::damaging_beam<T>> beams = h.beams;
+  std::vector<dbm::element_state<T>> e = h.start;
+  for (int s = 0; s < 3; ++s) h.advance(e);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double eps = std::numeric_limits<T>::epsilon();
+  double worst = 0;
+  for (double angle : {0.3, 1.7, 3.1, 3.14159}) {
+    const V<T> axis = V<T>(T(u(rng)), T(u(rng)), T(u(rng))).normalized();
+    const Q<T> R(Eigen::AngleAxis<T>(T(angle), axis));
+    const V<T> shift(T(1e-3), T(-2e-3), T(5e-4));
+    std::vector<dbm::element_state<T>> moved = e;
+    for (auto& s : moved) s.position = R * s.position + shift, s.orientation = (R * s.orientation).normalized();
+    auto b1 = beams, b2 = beams;
+    std::vector<loads<T>> l1, l2;
+    E::template step<Model>(b1, e, l1);
+    E::template step<Model>(b2, moved, l2);
+    for (std::size_t k = 0; k < beams.size(); ++k) {
+      const double unit = eps * load_scale(beams[k]) * 1e3;  // per 1e-3 of strain rounding
+      worst = std::max(worst, double((R * l1[k].f1 - l2[k].f1).norm()) / unit);
+      worst = std::max(worst, double((R * l1[k].m1 - l2[k].m1).norm()) / (unit * double(beams[k].bond.props.L0)));
+      // 1 - D in rounding units of the opening: eps L0 / delta_e_I (the rounding
+      // of a rotated position, eps L0, against the law's opening scale).
+      const double D_unit = eps * double(beams[k].bond.props.L0 / beams[k].modes.delta_e_I);
+      CHECK(std::fabs(double(b1[k].damage.one_minus_D - b2[k].damage.one_minus_D)) <= 16 * D_unit);
+    }
+  }
+  MESSAGE(std::string(E::name) << ": worst rotated-load difference " << worst << " units");
+  CHECK(worst <= 100);
+}
+
+TEST_CASE_TEMPLATE("contract: forces and moments balance, damage never decreases, no NaN", P,
+                   DBM_CONTRACT_ENTRIES) {
+  using T = typename P::first_type;
+  using E = typename P::second_type;
+  using Model = dbm::model<fx::all | fx::damage_factor>;
+  INFO(std::string(E::name));
+  const history<T> h(200, 7);
+  std::vector<dbm::damaging_beam<T>> beams = h.beams;
+  std::vector<dbm::element_state<T>> e = h.start;
+  std::vector<loads<T>> l;
+  const double eps = std::numeric_limits<T>::epsilon();
+  long imbalanced = 0, decreased = 0, non_finite = 0;
+  for (int step = 0; step < 30; ++step) {
+    h.advance(e);
+    const auto before = beams;
+    E::template step<Model>(beams, e, l);
+    for (std::size_t k = 0; k < beams.size(); ++k) {
+      const auto& b = beams[k];
+      const V<T> x12 = e[b.bond.j].position - e[b.bond.i].position;
+      // Moments about element 1: M1 + M2 + x12 x F2 = 0, F2 = -F1.
+      const V<T> residual = l[k].m1 + l[k].m2 - x12.cross(l[k].f1);
+      const double scale = double(l[k].m1.norm() + l[k].m2.norm() + x12.norm() * l[k].f1.norm());
+      imbalanced += double(residual.norm()) > 64 * eps * scale;
+      decreased += b.damage.one_minus_D > before[k].damage.one_minus_D ||
+                   (before[k].damage.broken && !b.damage.broken) ||
+                   b.dissipated_I < before[k].dissipated_I || b.dissipated_II < before[k].dissipated_II;
+      non_finite += !(l[k].f1.allFinite() && l[k].m1.allFinite() && l[k].m2.allFinite() &&
+                      std::isfinite(double(b.damage.one_minus_D)) && std::isfinite(double(b.dissipated_I)) &&
+                      std::isfinite(double(b.dissipated_II)));
+    }
+  }
+  CHECK(imbalanced == 0);
+  CHECK(decreased == 0);
+  CHECK(non_finite == 0);
+}
+
+TEST_CASE_TEMPLATE("contract: finite extreme input gives finite loads and states", P, DBM_CONTRACT_ENTRIES) {
+  using T = typename P::first_type;
+  using E = typename P::second_type;
+  INFO(std::string(E::name));
+  // Any rotation of either element, chords from 1e-3 to 1e3 rest lengths, beams
+  // damaged, broken or fresh.
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const T L0 = T(3.6e-3);
+  const dbm::element_state<T> a{V<T>(0, 0, 0), Q<T>::Identity()}, b{V<T>(L0, 0, 0), Q<T>::Identity()};
+  const auto rest = dbm::make_damaging_beam(0, 1, a, b, T(189.5e9), T(0.3), T(1.08e-3), T(9.5e-6),
+                                            dbm::make_damage_parameters(T(50), T(8e-5), T(8)));
+  long non_finite = 0, cases = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    auto beam = rest;
+    if (trial % 3 == 1) beam.damage.one_minus_D = T(1e-6);
+    if (trial % 3 == 2) beam.damage.broken = true, beam.damage.one_minus_D = 0;
+    const Q<T> q1 = Q<T>(T(u(rng)), T(u(rng)), T(u(rng)), T(u(rng))).normalized();
+    const Q<T> q2 = Q<T>(T(u(rng)), T(u(rng)), T(u(rng)), T(u(rng))).normalized();
+    const T chord = L0 * T(std::pow(10.0, 3 * u(rng)));
+    const V<T> dir = V<T>(T(u(rng)), T(u(rng)), T(u(rng))).normalized();
+    std::vector<dbm::element_state<T>> e{{V<T>(0, 0, 0), q1}, {chord * dir, q2}};
+    std::vector<dbm::damaging_beam<T>> beams{beam};
+    std::vector<loads<T>> l;
+    E::template step<dbm::model<>>(beams, e, l);
+    non_finite += !(l[0].f1.allFinite() && l[0].m1.allFinite() && l[0].m2.allFinite() &&
+                    std::isfinite(double(beams[0].damage.one_minus_D)) &&
+                    std::isfinite(double(beams[0].dissipated_I + beams[0].dissipated_II)));
+    ++cases;
+  }
+  CHECK(cases == 300);
+  CHECK(non_finite == 0);
+}
+
+TEST_CASE_TEMPLATE("contract: zero work over a closed elastic path", P, DBM_CONTRACT_ENTRIES) {
+  using T = typename P::first_type;
+  using E = typename P::second_type;
+  INFO(std::string(E::name));
+  // Stretch, transverse motion and end rotation in one plane (where the loads
+  // are the exact gradient of the energy) around a closed loop: the work of
+  // the loads (midpoint rule) is zero up to the rule's O(h^2) error.
+  const T L0 = T(3.6e-3);
+  const dbm::element_state<T> a{V<T>(0, 0, 0), Q<T>::Identity()}, b{V<T>(L0, 0, 0), Q<T>::Identity()};
+  std::vector<dbm::damaging_beam<T>> beams{dbm::make_damaging_beam(
+      0, 1, a, b, T(189.5e9), T(0.3), T(1.08e-3), T(9.5e-6), dbm::make_damage_parameters(T(50), T(8e-5), T(8)))};
+  const int n = 2000;
+  const double two_pi = 6.283185307179586;
+  auto config = [&](int s) {
+    const double t = two_pi * s / n;
+    const T du = T(2e-7 * std::sin(t)), dv = T(3e-7 * (1 - std::cos(t))), phi = T(2e-4 * std::sin(2 * t));
+    return std::vector<dbm::element_state<T>>{
+        a, {V<T>(L0 + du, dv, 0), Q<T>(Eigen::AngleAxis<T>(phi, V<T>(0, 0, 1)))}};
+  };
+  double work = 0, energy_max = 0;
+  std::vector<loads<T>> l;
+  for (int s = 0; s < n; ++s) {
+    // Midpoint: the loads at s + 1/2 times the increment from s to s + 1.
+    const double t0 = two_pi * s / n, t1 = two_pi * (s + 1) / n, tm = 0.5 * (t0 + t1);
+    const double du = 2e-7 * (std::sin(t1) - std::sin(t0)), dv = 3e-7 * (std::cos(t0) - std::cos(t1));
+    const double dphi = 2e-4 * (std::sin(2 * t1) - std::sin(2 * t0));
+    const std::vector<dbm::element_state<T>> mid{
+        a, {V<T>(L0 + T(2e-7 * std::sin(tm)), T(3e-7 * (1 - std::cos(tm))), 0),
+            Q<T>(Eigen::AngleAxis<T>(T(2e-4 * std::sin(2 * tm)), V<T>(0, 0, 1)))}};
+    E::template step<dbm::model<fx::none>>(beams, mid, l);
+    // Element 2 moves: force on it is -f1, its moment m2.
+    work += -double(l[0].f1.x()) * du - double(l[0].f1.y()) * dv + double(l[0].m2.z()) * dphi;
+    energy_max = std::max(energy_max, double(dbm::stored_energy<dbm::model<fx::none>>(beams[0], mid[0], mid[1])));
+  }
+  (void)config;
+  MESSAGE(std::string(E::name) << ": closed-loop work " << work << " J, max energy " << energy_max << " J");
+  CHECK(energy_max > 0);
+  CHECK(std::fabs(work) <= (sizeof(T) == 4 ? 1e-2 : 1e-4) * energy_max);
+}
+
+TEST_CASE_TEMPLATE("contract: the energy identity, work = stored + dissipated, to rupture", P,
+                   DBM_CONTRACT_ENTRIES) {
+  using T = typename P::first_type;
+  using E = typename P::second_type;
+  using Model = dbm::model<fx::damage | fx::mode_II | fx::torsion>;
+  INFO(std::string(E::name));
+  // Stretch with bending and twist, monotone, to rupture; the work of the
+  // loads by the trapezoid rule against the stored energy plus the dissipated
+  // energies (first order in the step while the damage grows).
+  const T L0 = T(3.6e-3);
+  const dbm::element_state<T> a{V<T>(0, 0, 0), Q<T>::Identity()}, b{V<T>(L0, 0, 0), Q<T>::Identity()};
+  std::vector<dbm::damaging_beam<T>> beams{dbm::make_damaging_beam(
+      0, 1, a, b, T(189.5e9), T(0.3), T(1.08e-3), T(9.5e-6), dbm::make_damage_parameters(T(50), T(8e-5), T(8)))};
+  const double de = double(beams[0].modes.delta_e_I);
+  const int n = 4000;
+  const double u_max = 60 * de, phi_max = 40 * de / double(L0), twist_max = 40 * de / 1.08e-3;
+  const V<T> axis = V<T>(T(0.3), T(0.2), T(1)).normalized();  // bending and twist together
+  auto config = [&](int s) {
+    const double f = double(s) / n;
+    return std::vector<dbm::element_state<T>>{
+        a, {V<T>(L0 + T(u_max * f), 0, 0),
+            Q<T>(Eigen::AngleAxis<T>(T(twist_max * f), V<T>(1, 0, 0))) *
+                Q<T>(Eigen::AngleAxis<T>(T(phi_max * f), axis))}};
+  };
+  std::vector<loads<T>> l;
+  E::template step<Model>(beams, config(0), l);
+  loads<T> prev = l[0];
+  double work = 0;
+  for (int s = 1; s <= n && !beams[0].damage.broken; ++s) {
+    const auto c0 = config(s - 1), c1 = config(s);
+    E::template step<Model>(beams, c1, l);
+    const V<T> dx = c1[1].position - c0[1].position;
+    const Eigen::AngleAxis<T> dq(c1[1].orientation * c0[1].orientation.conjugate());
+    const V<T> dtheta = dq.angle() * dq.axis();
+    const V<T> F2 = -T(0.5) * (prev.f1 + l[0].f1), M2 = T(0.5) * (prev.m2 + l[0].m2);
+    work -= double(F2.dot(dx)) + double(M2.dot(dtheta));  // supplied: minus the work of the beam on element 2
+    prev = l[0];
+  }
+  const auto end = config(n);
+  REQUIRE(beams[0].damage.broken);
+  const double stored = double(dbm::stored_energy<Model>(beams[0], end[0], end[1]));
+  const double dissipated = double(beams[0].dissipated_I + beams[0].dissipated_II);
+  MESSAGE(std::string(E::name) << ": work " << work << ", stored " << stored << ", dissipated " << dissipated);
+  CHECK(dissipated > 0);
+  CHECK(std::fabs(work - (stored + dissipated)) <= 0.03 * dissipated);
+}
