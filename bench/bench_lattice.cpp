@@ -151,6 +151,30 @@ void BM_plain_elastic_beam_loop(benchmark::State& state) {
 using full = dbm::model<>;
 using elastic = dbm::model<fx::none>;
 
+// update_beams over the lattice's arrays in each loop shape (beam_arrays.hpp),
+// 1 thread: the fused loop against the staged one, in one binary.
+template <class T, class Model, class Loop>
+void BM_beam_loop(benchmark::State& state) {
+  const int elements = int(state.range(0));
+  auto lat = tension<T, Model>(elements);
+  dbm::beam_arrays<T> arrays;
+  for (const auto& b : lat->beams()) arrays.push_back(b);
+  dbm::beam_load_arrays<T> out;
+  out.resize(arrays.size());
+  const T* X = lat->positions().front().data();
+  const T* Q = lat->orientations().front().coeffs().data();
+  for (auto _ : state) {
+    dbm::update_beams<Model, Loop>(arrays, 0, arrays.size(), X, Q, out);
+    benchmark::ClobberMemory();
+  }
+  counters(state, *lat);
+}
+using fused = dbm::fused_loop;
+using staged = dbm::staged_loop<128>;
+using staged_64 = dbm::staged_loop<64>;
+using staged_256 = dbm::staged_loop<256>;
+using staged_512 = dbm::staged_loop<512>;
+
 void sizes_threads(benchmark::internal::Benchmark* b) {
   for (int e : {5700, 22000})
     for (int t : {1, 2}) b->Args({e, t});
@@ -173,6 +197,17 @@ DBM_BENCH_PHASE(double, elastic, step)
 DBM_BENCH_PHASE(double, elastic, beams)
 DBM_BENCH_PHASE(float, full, step)
 DBM_BENCH_PHASE(float, full, beams)
+#define DBM_BENCH_LOOP(T, M, L) \
+  BENCHMARK_TEMPLATE(BM_beam_loop, T, M, L)->Name("BM_beam_loop<" #T ", " #M ", " #L ">")->Apply(sizes_one_thread);
+DBM_BENCH_LOOP(double, full, fused)
+DBM_BENCH_LOOP(double, full, staged)
+DBM_BENCH_LOOP(double, full, staged_64)
+DBM_BENCH_LOOP(double, full, staged_256)
+DBM_BENCH_LOOP(double, full, staged_512)
+DBM_BENCH_LOOP(float, full, fused)
+DBM_BENCH_LOOP(float, full, staged)
+DBM_BENCH_LOOP(double, elastic, fused)
+DBM_BENCH_LOOP(double, elastic, staged)
 BENCHMARK_TEMPLATE(BM_plain_elastic_beam_loop, double)
     ->Name("BM_plain_elastic_beams<double>")
     ->Apply(sizes_one_thread);

@@ -46,19 +46,24 @@ add_subdirectory(downstream)
 # unit per model, AVX2 baseline): tests/vectorise/check.cmake.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   get_target_property(DBM_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+  # effects | scalar | loop | loops it has
   set(DBM_VECTORISE_CASES
-    "none|double" "damage|double" "all|double" "all|float"
-    "all | dbm::effect::smooth_closure | dbm::effect::damage_factor|double")
+    "none|double|dbm::fused_loop|1" "damage|double|dbm::fused_loop|1" "all|double|dbm::fused_loop|1"
+    "all|float|dbm::fused_loop|1"
+    "all | dbm::effect::smooth_closure | dbm::effect::damage_factor|double|dbm::fused_loop|1"
+    "none|double|dbm::staged_loop<128>|2" "all|double|dbm::staged_loop<128>|3"
+    "all|float|dbm::staged_loop<128>|3")
   set(index 0)
   foreach(case IN LISTS DBM_VECTORISE_CASES)
-    string(REPLACE "|double" ";double" case_list "${case}")
-    string(REPLACE "|float" ";float" case_list "${case_list}")
-    list(GET case_list 0 effects)
-    list(GET case_list 1 scalar)
+    string(REGEX MATCH "^(.*)\\|(double|float)\\|(.*)\\|([0-9])$" matched "${case}")
+    set(effects "${CMAKE_MATCH_1}")
+    set(scalar "${CMAKE_MATCH_2}")
+    set(loop "${CMAKE_MATCH_3}")
+    set(loops "${CMAKE_MATCH_4}")
     add_test(NAME vectorise_update_beams_${index}
              COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER}
                      -DINCLUDE=${PROJECT_SOURCE_DIR}/include -DEIGEN=${DBM_EIGEN_INCLUDE}
-                     "-DEFFECTS=dbm::effect::${effects}" -DSCALAR=${scalar}
+                     "-DEFFECTS=dbm::effect::${effects}" -DSCALAR=${scalar} "-DLOOP=${loop}" -DLOOPS=${loops}
                      -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/vectorise/update_beams_tu.cpp
                      -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/vectorise_${index}.o
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/vectorise/check.cmake)

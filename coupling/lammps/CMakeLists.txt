@@ -27,7 +27,12 @@ add_executable(lammps_tension lammps_tension.cpp)
 target_include_directories(lammps_tension PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lammps_tension PRIVATE dbm::dbm dbm::specimen PkgConfig::LAMMPS MPI::MPI_CXX
                       CLI11::CLI11 nlohmann_json::nlohmann_json dbm_warnings)
-# One thread per rank: the reference integrator's OpenMP pragmas stay off here.
+# Built like the examples (dbm_fast): the coupling's batched beam loop
+# (update_beams) vectorises.  One thread per rank: the reference integrator's
+# OpenMP pragmas stay off here.
+if(TARGET dbm_fast)
+  target_link_libraries(lammps_tension PRIVATE dbm_fast)
+endif()
 target_compile_options(lammps_tension PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-unknown-pragmas>)
 
 if(DBM_BUILD_TESTS)

@@ -19,8 +19,9 @@
 //      property/atom values are refreshed only when ghosts are rebuilt, and the
 //      same arithmetic on the same omega (comm_modify vel yes) gives the owner's
 //      bits;
-//   2. every beam touching a local atom is evaluated by dbm::beam_step (the
-//      kernel update_beam and update_beams call), on the slot's constants, in its
+//   2. every beam touching a local atom is evaluated by dbm::update_beams (the
+//      kernel update_beam calls too, vectorised over the rank's beams), on the
+//      slot's constants and state queued into one batch, in its
 //      canonical orientation (lower tag = element 1), from the local atom and
 //      the partner (local or ghost): the two ranks holding a beam do the same
 //      arithmetic on the same bits and evolve the same damage;
@@ -30,6 +31,7 @@
 // ranks is evaluated on both, each keeping its own end.
 #pragma once
 
+#include <dbm/beam_arrays.hpp>
 #include <dbm/beam_kernel.hpp>
 
 #include "beam_slots.hpp"
@@ -398,6 +400,8 @@ private:
     if (loads_.size() < std::size_t(nlocal) * slots_ * 6) loads_.resize(std::size_t(nlocal) * slots_ * 6);
     // Atoms that left this rank must not leave their old values behind.
     std::fill(tracked_local_.begin(), tracked_local_.end(), 0.0);
+    batch_.clear();
+    queued_.clear();
     for (int a = 0; a < nlocal; ++a) {
       for (int s = 0; s < slots_; ++s) {
         const int* l = link[a] + link_width * s;
@@ -422,29 +426,46 @@ private:
         const bool partner_local = p < nlocal;
         // Both ends here: the lower tag evaluates once for the two.
         if (partner_local && !a_first) continue;
-        double* own = slot[a] + beam_slot_width * s;
+        // Queued for the batched kernel below: the slot's constants and state.
+        const double* own = slot[a] + beam_slot_width * s;
         const int e1 = a_first ? a : p, e2 = a_first ? p : a;
-        // The shared kernel on the slot's constants and state (beam_step, the
-        // function update_beam and update_beams call).
-        const beam_constants<double> c = slot_constants(own);
-        beam_state<double> st = slot_state(own);
-        // Quaternions are stored (w, x, y, z); the kernel takes (x, y, z, w).
-        const double q1[4] = {q[e1][1], q[e1][2], q[e1][3], q[e1][0]};
-        const double q2[4] = {q[e2][1], q[e2][2], q[e2][3], q[e2][0]};
-        const beam_step_result<double> out = beam_step<Model>(c, st, x[e1], q1, x[e2], q2);
-        if (new_step) ++evaluations_;
-        if (new_step) store_slot_state(st, own);
-        double* la = &loads_[(std::size_t(a) * slots_ + s) * 6];
-        for (int d = 0; d < 3; ++d) {
-          la[d] = a_first ? out.force_1[d] : -out.force_1[d];
-          la[3 + d] = a_first ? out.moment_1[d] : out.moment_2[d];
-        }
-        if (partner_local) {
-          const int ps = l[1];
-          if (new_step) store_slot_state(st, slot[p] + beam_slot_width * ps);
-          double* lp = &loads_[(std::size_t(p) * slots_ + ps) * 6];
-          for (int d = 0; d < 3; ++d) lp[d] = -out.force_1[d], lp[3 + d] = out.moment_2[d];
-        }
+        batch_.push_back(e1, e2, slot_constants(own), slot_state(own));
+        queued_.push_back(queued_beam{a, s, partner_local ? p : -1, partner_local ? l[1] : -1, a_first});
+      }
+    }
+
+    // The queued beams through update_beams (beam_arrays.hpp): the kernel
+    // update_beam and the reference integrator run, vectorised over the beams
+    // of this rank.  Element states in the kernel's layout: positions x, y, z;
+    // quaternions x, y, z, w (the slots store w first).
+    positions_.resize(3 * std::size_t(nall));
+    orientations_.resize(4 * std::size_t(nall));
+    for (int a = 0; a < nall; ++a) {
+      for (int d = 0; d < 3; ++d) positions_[3 * std::size_t(a) + d] = x[a][d];
+      for (int d = 0; d < 3; ++d) orientations_[4 * std::size_t(a) + d] = q[a][d + 1];
+      orientations_[4 * std::size_t(a) + 3] = q[a][0];
+    }
+    batch_loads_.resize(batch_.size());
+    update_beams<Model>(batch_, 0, batch_.size(), positions_.data(), orientations_.data(), batch_loads_);
+    for (std::size_t k = 0; k < queued_.size(); ++k) {
+      const queued_beam& b = queued_[k];
+      const double f1[3] = {batch_loads_.fx[k], batch_loads_.fy[k], batch_loads_.fz[k]};
+      const double m1[3] = {batch_loads_.m1x[k], batch_loads_.m1y[k], batch_loads_.m1z[k]};
+      const double m2[3] = {batch_loads_.m2x[k], batch_loads_.m2y[k], batch_loads_.m2z[k]};
+      if (new_step) {
+        ++evaluations_;
+        const beam_state<double> st = batch_.state(k);
+        store_slot_state(st, slot[b.atom] + beam_slot_width * b.slot);
+        if (b.partner >= 0) store_slot_state(st, slot[b.partner] + beam_slot_width * b.partner_slot);
+      }
+      double* la = &loads_[(std::size_t(b.atom) * slots_ + b.slot) * 6];
+      for (int d = 0; d < 3; ++d) {
+        la[d] = b.atom_first ? f1[d] : -f1[d];
+        la[3 + d] = b.atom_first ? m1[d] : m2[d];
+      }
+      if (b.partner >= 0) {
+        double* lp = &loads_[(std::size_t(b.partner) * slots_ + b.partner_slot) * 6];
+        for (int d = 0; d < 3; ++d) lp[d] = -f1[d], lp[3 + d] = m2[d];
       }
     }
 
@@ -482,6 +503,19 @@ private:
       abort_run(os.str());
     }
   }
+
+  /// A beam queued for the batched kernel: the atom and slot that evaluate it,
+  /// and the partner's (when local: -1 otherwise).
+  struct queued_beam {
+    int atom, slot, partner, partner_slot;
+    bool atom_first;
+  };
+  // The batch of one callback (capacity kept from step to step: no allocation
+  // once the largest batch was seen).
+  beam_arrays<double> batch_;
+  beam_load_arrays<double> batch_loads_;
+  std::vector<queued_beam> queued_;
+  std::vector<double> positions_, orientations_;
 
   void* lmp_;
   MPI_Comm comm_;

@@ -26,6 +26,7 @@
 #pragma once
 
 #include <dbm/curvilinear.hpp>
+#include <dbm/detail/constants.hpp>
 #include <dbm/detail/branch_free_math.hpp>
 #include <dbm/error.hpp>
 
@@ -48,11 +49,6 @@ struct type_identity {
 template <class T>
 using type_identity_t = typename type_identity<T>::type;
 
-template <class T>
-DBM_INLINE T pi() {
-  return T(3.14159265358979323846);
-}
-
 }  // namespace detail
 
 /// Kinematic state of one element as the beam kernel sees it.
@@ -73,9 +69,9 @@ struct beam_properties {
   T E0;      ///< undamaged Young modulus (> 0)
   T nu;      ///< Poisson ratio, in (-1, 0.5)
 
-  T area() const { return detail::pi<T>() * radius * radius; }                      ///< A = pi r^2
-  T second_moment() const { return detail::pi<T>() * radius * radius * radius * radius / T(4); }  ///< I = pi r^4 / 4
-  T polar_moment() const { return detail::pi<T>() * radius * radius * radius * radius / T(2); }   ///< J = pi r^4 / 2
+  T area() const { return detail::circular_section(radius).A; }           ///< A = pi r^2
+  T second_moment() const { return detail::circular_section(radius).I; }  ///< I = pi r^4 / 4
+  T polar_moment() const { return detail::circular_section(radius).J; }   ///< J = pi r^4 / 2
   T shear_modulus() const { return E0 / (T(2) * (T(1) + nu)); }                     ///< G = E0 / (2 (1 + nu))
 };
 

@@ -16,6 +16,7 @@
 #include <dbm/beam_kernel.hpp>
 
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 namespace dbm {
@@ -54,6 +55,12 @@ struct beam_arrays {
   template <class F>
   void for_each_state_array(F&& f) const {
     const_cast<beam_arrays*>(this)->for_each_state_array([&](const char* n, const std::vector<T>& v) { f(n, v); });
+  }
+
+  /// Removes every beam (keeps the capacity).
+  void clear() {
+    i.clear(), j.clear();
+    for_each_array([](const char*, std::vector<T>& v) { v.clear(); });
   }
 
   void reserve(std::size_t n) {
@@ -113,20 +120,72 @@ template <class T>
 struct beam_load_arrays {
   std::vector<T> fx, fy, fz, m1x, m1y, m1z, m2x, m2y, m2z;
   void resize(std::size_t n) {
-    for (auto* v : {&fx, &fy, &fz, &m1x, &m1y, &m1z, &m2x, &m2y, &m2z}) v->assign(n, T(0));
+    for (auto* v : {&fx, &fy, &fz, &m1x, &m1y, &m1z, &m2x, &m2y, &m2z}) v->resize(n);
   }
   std::size_t size() const { return fx.size(); }
   static constexpr std::size_t bytes_per_beam() { return 9 * sizeof(T); }
 };
 
 
+/// How update_beams runs its loop over beams (both give the same bits):
+///  - fused_loop: one loop, beam_step per beam (every stage in one body);
+///  - staged_loop<B>: per block of B beams, one loop per stage (kinematics;
+///    damage and closure; world loads), the kinematics kept in block arrays
+///    between them: fewer values live at once in each loop, which matters with
+///    16 vector registers (AVX2) more than with 32 (AVX-512).
+/// default_loop is the one measured faster for the target's vector width
+/// (docs/performance.md).
+struct fused_loop {};
+template <std::size_t Block>
+struct staged_loop {
+  static constexpr std::size_t block = Block;
+};
+#if defined(__AVX512F__)
+using default_loop = fused_loop;
+#else
+using default_loop = staged_loop<128>;
+#endif
+
+namespace detail {
+
+// The kinematics a later stage reads, as block arrays (name, member of beam_kinematics).
+#define DBM_DETAIL_KINEMATICS_FIELDS(X)                                                       \
+  X(L, L) X(inv_L, inv_L) X(elongation, elongation)                                           \
+  X(ex0, ex[0]) X(ex1, ex[1]) X(ex2, ex[2]) X(ey0, ey[0]) X(ey1, ey[1]) X(ey2, ey[2])         \
+  X(ez0, ez[0]) X(ez1, ez[1]) X(ez2, ez[2])                                                   \
+  X(theta_y1, theta_y1) X(theta_z1, theta_z1) X(theta_y2, theta_y2) X(theta_z2, theta_z2)     \
+  X(theta_t, theta_t) X(a_y, slopes.a_y) X(b_y, slopes.b_y) X(a_z, slopes.a_z) X(b_z, slopes.b_z)
+
+template <class T, std::size_t B>
+struct kinematics_block {
+#define DBM_DETAIL_DECLARE(name, member) T name[B];
+  DBM_DETAIL_KINEMATICS_FIELDS(DBM_DETAIL_DECLARE)
+#undef DBM_DETAIL_DECLARE
+  T s_N[B], s_t[B], N_add[B];
+  DBM_INLINE void store(std::size_t i, const beam_kinematics<T>& k) {
+#define DBM_DETAIL_STORE(name, member) name[i] = k.member;
+    DBM_DETAIL_KINEMATICS_FIELDS(DBM_DETAIL_STORE)
+#undef DBM_DETAIL_STORE
+  }
+  DBM_INLINE beam_kinematics<T> load(std::size_t i) const {
+    beam_kinematics<T> k;
+#define DBM_DETAIL_LOAD(name, member) k.member = name[i];
+    DBM_DETAIL_KINEMATICS_FIELDS(DBM_DETAIL_LOAD)
+#undef DBM_DETAIL_LOAD
+    return k;
+  }
+};
+
+}  // namespace detail
+
 /// The per-beam update of paper 2.5 (beam_step) for beams [begin, end) of b:
 /// loads into out (sized for b), damage state of b advanced.  position: x, y, z
 /// of each element (3 values per element); orientation: x, y, z, w of each
 /// element's unit quaternion (Eigen's coefficient order, 4 values per element).
+/// Loop: fused_loop or staged_loop<B> (default_loop), the same bits.
 /// Preconditions as update_beam(): unit quaternions, distinct positions; out
 /// sized for b (checked in debug builds).
-template <class Model = model<>, class T>
+template <class Model = model<>, class Loop = default_loop, class T>
 void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T* position_in,
                   const T* orientation_in, beam_load_arrays<T>& out) {
   DBM_ASSERT(end <= b.size() && begin <= end && out.size() >= b.size());
@@ -143,42 +202,96 @@ void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T
   T *__restrict fx = out.fx.data(), *__restrict fy = out.fy.data(), *__restrict fz = out.fz.data();
   T *__restrict m1x = out.m1x.data(), *__restrict m1y = out.m1y.data(), *__restrict m1z = out.m1z.data();
   T *__restrict m2x = out.m2x.data(), *__restrict m2y = out.m2y.data(), *__restrict m2z = out.m2z.data();
-  // One loop without branches, which vectorises; the element states are read
+  // The loops below have no branch and vectorise; the element states are read
   // by index (gathers where the instruction set has them: faster than copying
   // them into contiguous lanes first, docs/performance.md).  Iterations are
   // independent (each writes only its beam's entries); the compilers cannot
   // prove it through the many arrays, hence the pragma.
 #if defined(__clang__)
-#pragma clang loop vectorize(assume_safety)
+#define DBM_DETAIL_INDEPENDENT _Pragma("clang loop vectorize(assume_safety)")
 #elif defined(__GNUC__)
-#pragma GCC ivdep
+#define DBM_DETAIL_INDEPENDENT _Pragma("GCC ivdep")
+#else
+#define DBM_DETAIL_INDEPENDENT
 #endif
-  for (std::size_t k = begin; k < end; ++k) {
-    beam_constants<T> c;
-#define DBM_DETAIL_LOAD(name) c.name = p_##name[k];
-    DBM_BEAM_CONSTANT_FIELDS(DBM_DETAIL_LOAD)
-#undef DBM_DETAIL_LOAD
-    beam_state<T> s;
-#define DBM_DETAIL_LOAD(name) s.name = p_##name[k];
-    DBM_BEAM_STATE_FIELDS(DBM_DETAIL_LOAD)
-#undef DBM_DETAIL_LOAD
-    // The element states gathered by int index (base + 32-bit index: what a
-    // gather instruction takes; pointer arithmetic on the index would not be one).
-    const int p1 = 3 * bi[k], p2 = 3 * bj[k], o1 = 4 * bi[k], o2 = 4 * bj[k];
-    const T x1[3] = {position[p1], position[p1 + 1], position[p1 + 2]};
-    const T x2[3] = {position[p2], position[p2 + 1], position[p2 + 2]};
-    const T q1[4] = {orientation[o1], orientation[o1 + 1], orientation[o1 + 2], orientation[o1 + 3]};
-    const T q2[4] = {orientation[o2], orientation[o2 + 1], orientation[o2 + 2], orientation[o2 + 3]};
-    const beam_step_result<T> r = beam_step<Model>(c, s, x1, q1, x2, q2);
-    if constexpr (Model::damage) {
-#define DBM_DETAIL_STORE(name) p_##name[k] = s.name;
-      DBM_BEAM_STATE_FIELDS(DBM_DETAIL_STORE)
-#undef DBM_DETAIL_STORE
+#define DBM_DETAIL_LOAD_CONSTANTS(k)                  \
+  beam_constants<T> c;                                \
+  DBM_BEAM_CONSTANT_FIELDS(DBM_DETAIL_LOAD_CONSTANT)  \
+  (void)c
+#define DBM_DETAIL_LOAD_CONSTANT(name) c.name = p_##name[k];
+#define DBM_DETAIL_LOAD_STATE(name) s.name = p_##name[k];
+#define DBM_DETAIL_STORE_STATE(name) p_##name[k] = s.name;
+  // The element states gathered by int index (base + 32-bit index: what a
+  // gather instruction takes; pointer arithmetic on the index would not be one).
+#define DBM_DETAIL_GATHER_ELEMENTS(k)                                                               \
+  const int p1 = 3 * bi[k], p2 = 3 * bj[k], o1 = 4 * bi[k], o2 = 4 * bj[k];                        \
+  const T x1[3] = {position[p1], position[p1 + 1], position[p1 + 2]};                              \
+  const T x2[3] = {position[p2], position[p2 + 1], position[p2 + 2]};                              \
+  const T q1[4] = {orientation[o1], orientation[o1 + 1], orientation[o1 + 2], orientation[o1 + 3]}; \
+  const T q2[4] = {orientation[o2], orientation[o2 + 1], orientation[o2 + 2], orientation[o2 + 3]}
+#define DBM_DETAIL_STORE_LOADS(k, r)                                            \
+  fx[k] = r.force_1[0], fy[k] = r.force_1[1], fz[k] = r.force_1[2];             \
+  m1x[k] = r.moment_1[0], m1y[k] = r.moment_1[1], m1z[k] = r.moment_1[2];       \
+  m2x[k] = r.moment_2[0], m2y[k] = r.moment_2[1], m2z[k] = r.moment_2[2]
+
+  if constexpr (std::is_same_v<Loop, fused_loop>) {
+    DBM_DETAIL_INDEPENDENT
+    for (std::size_t k = begin; k < end; ++k) {
+      DBM_DETAIL_LOAD_CONSTANTS(k);
+      beam_state<T> s;
+      DBM_BEAM_STATE_FIELDS(DBM_DETAIL_LOAD_STATE)
+      DBM_DETAIL_GATHER_ELEMENTS(k);
+      const beam_step_result<T> r = beam_step<Model>(c, s, x1, q1, x2, q2);
+      if constexpr (Model::damage) {
+        DBM_BEAM_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
+      }
+      DBM_DETAIL_STORE_LOADS(k, r);
     }
-    fx[k] = r.force_1[0], fy[k] = r.force_1[1], fz[k] = r.force_1[2];
-    m1x[k] = r.moment_1[0], m1y[k] = r.moment_1[1], m1z[k] = r.moment_1[2];
-    m2x[k] = r.moment_2[0], m2y[k] = r.moment_2[1], m2z[k] = r.moment_2[2];
+  } else {
+    // beam_step's stages, one loop each over a block.
+    constexpr std::size_t B = Loop::block;
+    detail::kinematics_block<T, B> blk;
+    for (std::size_t first = begin; first < end; first += B) {
+      const std::size_t n = end - first < B ? end - first : B;
+      DBM_DETAIL_INDEPENDENT
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t k = first + i;
+        DBM_DETAIL_LOAD_CONSTANTS(k);
+        DBM_DETAIL_GATHER_ELEMENTS(k);
+        blk.store(i, detail::kinematics_of(c, x1, q1, x2, q2));
+      }
+      if constexpr (Model::damage) {
+        DBM_DETAIL_INDEPENDENT
+        for (std::size_t i = 0; i < n; ++i) {
+          const std::size_t k = first + i;
+          DBM_DETAIL_LOAD_CONSTANTS(k);
+          beam_state<T> s;
+          DBM_BEAM_STATE_FIELDS(DBM_DETAIL_LOAD_STATE)
+          beam_step_result<T> r;
+          const load_factors<T> g = detail::damage_stage<Model>(c, s, blk.load(i), r);
+          DBM_BEAM_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
+          blk.s_N[i] = g.s_N, blk.s_t[i] = g.s_t, blk.N_add[i] = g.N_add;
+        }
+      }
+      DBM_DETAIL_INDEPENDENT
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t k = first + i;
+        DBM_DETAIL_LOAD_CONSTANTS(k);
+        load_factors<T> g;
+        if constexpr (Model::damage) g = load_factors<T>{blk.s_N[i], blk.s_t[i], blk.N_add[i]};
+        beam_step_result<T> r;
+        detail::loads_stage(c, blk.load(i), g, r.force_1, r.moment_1, r.moment_2);
+        DBM_DETAIL_STORE_LOADS(k, r);
+      }
+    }
   }
+#undef DBM_DETAIL_STORE_LOADS
+#undef DBM_DETAIL_GATHER_ELEMENTS
+#undef DBM_DETAIL_STORE_STATE
+#undef DBM_DETAIL_LOAD_STATE
+#undef DBM_DETAIL_LOAD_CONSTANT
+#undef DBM_DETAIL_LOAD_CONSTANTS
+#undef DBM_DETAIL_INDEPENDENT
 }
 
 }  // namespace dbm

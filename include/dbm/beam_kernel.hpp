@@ -275,57 +275,88 @@ DBM_INLINE closure_terms<T> closure_of(const beam_constants<T>& c, const T& one_
 
 }  // namespace detail
 
-/// One step of one beam: loads from the two elements' positions x (3 values)
-/// and unit quaternions q (x, y, z, w), and the state s advanced.  The single
-/// source of the per-beam model; update_beam() and update_beams() are load,
-/// beam_step, store.  Preconditions: unit quaternions, distinct positions.
+/// The factors the damage and closure stages put on the undamaged forces:
+/// N = s_N N0 + N_add, every other force and moment times s_t.
+template <class T>
+struct load_factors {
+  T s_N{1}, s_t{1}, N_add{0};
+};
+
+namespace detail {
+
+/// Stages 3-4, damage and closure, for kinematics k: pseudo modes (eq 8-10),
+/// mixed mode (eq 11-12), the law (eq 2-4) and the energy it dissipates (dD
+/// times the undamaged stored energy, split into its axial (I*) and transverse
+/// (II*) parts), then the degraded forces (eq 1) and the closure when
+/// compressed (eq 13-14) as factors.  Advances s; the intermediate values into r.
 template <class Model, class T>
-DBM_INLINE beam_step_result<T> beam_step(const beam_constants<T>& c, beam_state<T>& s, const T* x1,
-                                         const T* q1, const T* x2, const T* q2) {
+DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T>& s,
+                                        const beam_kinematics<T>& k, beam_step_result<T>& r) {
   using std::abs;
-  beam_step_result<T> r;
-  // Stages 1-2: kinematics, undamaged forces.
-  const detail::beam_kinematics<T> k = detail::kinematics_of(c, x1, q1, x2, q2);
-  const section_stiffness<T> stiff = detail::stiffness_of(c);
-  const beam_local_forces<T> f0 = detail::undamaged_forces(stiff, k);
-  T s_N = T(1), s_t = T(1), N_add = T(0);  // N = s_N N0 + N_add; the rest times s_t
+  load_factors<T> out;
   if constexpr (Model::damage) {
-    // Stage 3, damage: pseudo modes (eq 8-10), mixed mode (eq 11-12), the law
-    // (eq 2-4), and the energy it dissipates: dD times the undamaged stored
-    // energy, split into its axial (I*) and transverse (II*) parts.
+    const section_stiffness<T> stiff = stiffness_of(c);
+    const beam_local_forces<T> f0 = undamaged_forces(stiff, k);
     T delta_sb(0), theta_t(0);
     if constexpr (Model::mode_II)
       delta_sb = curvilinear_excess<typename Model::curvilinear_rule>(k.L, k.slopes);
     if constexpr (Model::torsion) theta_t = k.theta_t;
     const T shear_force = abs(f0.F_y) + abs(f0.F_z);
     const T bending_force = T(0.5) * (abs(f0.M_y1) + abs(f0.M_y2) + abs(f0.M_z1) + abs(f0.M_z2)) * k.inv_L;
-    const pseudo_mode_constants<T> mc = detail::mode_constants_of(c);
+    const pseudo_mode_constants<T> mc = mode_constants_of(c);
     r.openings = pseudo_modes(mc, k.elongation, delta_sb, theta_t, shear_force, bending_force);
     r.mixed = mixed_mode(mc, r.openings);
     const T omd_before = s.one_minus_D;
     T omd = omd_before;
     bool broken = s.broken != T(0);
-    detail::damage_step<Model::damage_factor>(omd, broken, r.mixed, c.damage_factor);
-    r.undamaged_energy = detail::energy_split(stiff, k);
+    damage_step<Model::damage_factor>(omd, broken, r.mixed, c.damage_factor);
+    r.undamaged_energy = energy_split(stiff, k);
     const T transverse = r.undamaged_energy.bending + r.undamaged_energy.torsion;
     const T dD = omd_before - omd;
     s.dissipated_I += dD * r.undamaged_energy.axial;
     s.dissipated_II += dD * transverse;
     s.one_minus_D = omd;
-    s.broken = detail::select(broken, T(1), T(0));
-    // Stage 4: degraded forces (eq 1), plus closure when compressed (eq 13-14).
-    s_N = omd;
-    s_t = omd;
+    s.broken = select(broken, T(1), T(0));
+    out.s_N = omd;
+    out.s_t = omd;
     if constexpr (Model::closure) {
-      const detail::closure_terms<T> cl = detail::closure_of<Model>(c, omd, broken, k, transverse);
-      N_add = cl.normal_force;
-      s_t = omd + cl.transverse_factor;
+      const closure_terms<T> cl = closure_of<Model>(c, omd, broken, k, transverse);
+      out.N_add = cl.normal_force;
+      out.s_t = omd + cl.transverse_factor;
     }
+  } else {
+    (void)c, (void)s, (void)k, (void)r;
   }
-  // Stage 5: world loads.
-  const beam_local_forces<T> f{s_N * f0.N + N_add, s_t * f0.F_y,  s_t * f0.F_z,  s_t * f0.M_x,
-                               s_t * f0.M_y1,      s_t * f0.M_z1, s_t * f0.M_y2, s_t * f0.M_z2};
-  detail::world_loads(f, k, r.force_1, r.moment_1, r.moment_2);
+  return out;
+}
+
+/// Stage 5, world loads: the undamaged forces times the factors, rotated to
+/// the world frame.
+template <class T>
+DBM_INLINE void loads_stage(const beam_constants<T>& c, const beam_kinematics<T>& k,
+                            const load_factors<T>& g, T* force_1, T* moment_1, T* moment_2) {
+  const beam_local_forces<T> f0 = undamaged_forces(stiffness_of(c), k);
+  const beam_local_forces<T> f{g.s_N * f0.N + g.N_add, g.s_t * f0.F_y,  g.s_t * f0.F_z,
+                               g.s_t * f0.M_x,         g.s_t * f0.M_y1, g.s_t * f0.M_z1,
+                               g.s_t * f0.M_y2,        g.s_t * f0.M_z2};
+  world_loads(f, k, force_1, moment_1, moment_2);
+}
+
+}  // namespace detail
+
+/// One step of one beam: loads from the two elements' positions x (3 values)
+/// and unit quaternions q (x, y, z, w), and the state s advanced.  The single
+/// source of the per-beam model: the stages kinematics, damage (with closure)
+/// and loads in sequence.  update_beam() and update_beams() are load,
+/// beam_step (or its stages), store.  Preconditions: unit quaternions,
+/// distinct positions.
+template <class Model, class T>
+DBM_INLINE beam_step_result<T> beam_step(const beam_constants<T>& c, beam_state<T>& s, const T* x1,
+                                         const T* q1, const T* x2, const T* q2) {
+  beam_step_result<T> r;
+  const detail::beam_kinematics<T> k = detail::kinematics_of(c, x1, q1, x2, q2);
+  const load_factors<T> g = detail::damage_stage<Model>(c, s, k, r);
+  detail::loads_stage(c, k, g, r.force_1, r.moment_1, r.moment_2);
   return r;
 }
 

@@ -9,6 +9,7 @@
 // the cohesive law relates stress to opening as the paper states (section 2.3.1).
 #pragma once
 
+#include <dbm/detail/constants.hpp>
 #include <dbm/error.hpp>
 
 #include <algorithm>
@@ -115,8 +116,8 @@ void validate(const beam_section<T>& s, const damage_parameters<T>& d) {
 template <class T>
 pseudo_mode_constants<T> constants_of(const beam_section<T>& s, const damage_parameters<T>& d,
                                       shear_stiffness_form form) {
-  const T pi = T(3.14159265358979323846);
-  const T A = pi * s.radius * s.radius;
+  const section_moments<T> sec = circular_section(s.radius);
+  const T A = sec.A;
   pseudo_mode_constants<T> c;
   c.K_I = s.E0 / s.L0;
   c.K_bending = s.E0 / s.L0;
@@ -124,7 +125,7 @@ pseudo_mode_constants<T> constants_of(const beam_section<T>& s, const damage_par
   // 12 E0 I / (A L0^3) with I / A = r^2 / 4.
   c.K_shear = form == shear_stiffness_form::euler_bernoulli
                   ? T(T(3) * s.E0 * s.radius * s.radius / (s.L0 * s.L0 * s.L0))
-                  : T(s.E0 * (pi * s.radius * s.radius * s.radius / T(4)) / (s.L0 * s.L0));
+                  : T(s.E0 * (pi<T>() * s.radius * s.radius * s.radius / T(4)) / (s.L0 * s.L0));
   c.delta_e_I = d.eps_e_I * s.L0;
   c.delta_e_II = d.alpha * c.delta_e_I;
   c.G_f_I = (A / s.A_voronoi) * d.G_f_I;
@@ -145,7 +146,7 @@ double min_material_energy(const pseudo_mode_constants<T>& c, const beam_section
       snap_back_energy_bound(to_double(c.K_I), K_max, to_double(c.delta_e_I), to_double(alpha));
   const double margin = 1.0 + 64.0 * scalar_epsilon<T>();
   const double r = to_double(s.radius);
-  const double area_ratio = 3.14159265358979323846 * r * r / to_double(s.A_voronoi);
+  const double area_ratio = circular_section(r).A / to_double(s.A_voronoi);
   return margin * beam_bound / area_ratio;
 }
 

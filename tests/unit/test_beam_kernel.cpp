@@ -3,9 +3,10 @@
 //     dissipated energies) for every effect combination, broken beams
 //     included, along histories to rupture and at large twists and tilts.
 //     This suite is built with -ffp-contract=off and the vectorising flags
-//     (tests/CMakeLists.txt), so update_beams runs its vector loop.
+//     (tests/CMakeLists.txt), so update_beams runs its vector loops, fused
+//     and staged.
 //  2. One contract suite over {update_beam, update_beams with n = 1 and
-//     n = 4097, the LAMMPS slot path} x {float, double}: rigid-motion
+//     n = 4097 (both loop shapes), the LAMMPS slot path} x {float, double}: rigid-motion
 //     invariance at any rotation, balance of forces and moments, zero work
 //     over a closed elastic path, damage never decreasing, the energy
 //     identity, no NaN from finite input.
@@ -85,7 +86,7 @@ void flatten(const std::vector<dbm::element_state<T>>& e, std::vector<T>& pos, s
   }
 }
 
-template <class T, class Model>
+template <class T, class Model, class Loop = dbm::fused_loop>
 void compare_bits(const history<T>& h, int* broken_seen) {
   const int n = int(h.beams.size());
   std::vector<dbm::damaging_beam<T>> ref = h.beams;
@@ -99,7 +100,7 @@ void compare_bits(const history<T>& h, int* broken_seen) {
   for (int step = 0; step < 24; ++step) {
     h.advance(e);
     flatten(e, pos, quat);
-    dbm::update_beams<Model>(arr, 0, arr.size(), pos.data(), quat.data(), out);
+    dbm::update_beams<Model, Loop>(arr, 0, arr.size(), pos.data(), quat.data(), out);
     for (int k = 0; k < n; ++k) {
       const auto r = dbm::update_beam<Model>(ref[k], e[2 * k], e[2 * k + 1]);
       const T mine[] = {out.fx[k],  out.fy[k],  out.fz[k],  out.m1x[k], out.m1y[k], out.m1z[k],
@@ -132,6 +133,11 @@ void compare_all_bits() {
   compare_bits<T, dbm::model<fx::all | fx::damage_factor>>(h, &broken);
   compare_bits<T, dbm::model<fx::all | fx::smooth_closure>>(h, &broken);
   compare_bits<T, dbm::model<fx::all | fx::smooth_closure | fx::damage_factor>>(h, &broken);
+  // The staged loop (one loop per stage over blocks; 7 leaves a partial block).
+  compare_bits<T, dbm::model<fx::none>, dbm::staged_loop<128>>(h, &broken);
+  compare_bits<T, dbm::model<>, dbm::staged_loop<128>>(h, &broken);
+  compare_bits<T, dbm::model<>, dbm::staged_loop<7>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all | fx::smooth_closure | fx::damage_factor>, dbm::staged_loop<128>>(h, &broken);
   // The histories do reach rupture (and then keep going: broken beams compared too).
   CHECK(broken > 2000);
 }
@@ -232,9 +238,11 @@ struct via_update_beam {
 /// update_beams over arrays of Pad beams (Pad = 1: one call per beam; else
 /// the batch repeated up to Pad beams, one call, so that the vector loop and
 /// its remainder both run).
-template <int Pad>
+template <int Pad, class Loop = dbm::default_loop>
 struct via_update_beams {
-  static constexpr const char* name = Pad == 1 ? "update_beams n = 1" : "update_beams n = 4097";
+  static constexpr bool fused = std::is_same_v<Loop, dbm::fused_loop>;
+  static constexpr const char* name = Pad == 1 ? (fused ? "update_beams n = 1, fused" : "update_beams n = 1, staged")
+                                               : (fused ? "update_beams n = 4097, fused" : "update_beams n = 4097, staged");
   template <class Model, class T>
   static void step(std::vector<dbm::damaging_beam<T>>& beams, const std::vector<dbm::element_state<T>>& e,
                    std::vector<loads<T>>& out) {
@@ -248,7 +256,7 @@ struct via_update_beams {
       for (std::size_t m = 0; m < per_call; ++m) arr.push_back(beams[(call + m) % n]);
       dbm::beam_load_arrays<T> lo;
       lo.resize(arr.size());
-      dbm::update_beams<Model>(arr, 0, arr.size(), pos.data(), quat.data(), lo);
+      dbm::update_beams<Model, Loop>(arr, 0, arr.size(), pos.data(), quat.data(), lo);
       for (std::size_t m = 0; m < std::min(per_call, n); ++m) {
         const std::size_t k = (call + m) % n;
         arr.get_state(m, beams[k]);
@@ -294,6 +302,8 @@ double load_scale(const dbm::damaging_beam<T>& b) {
   std::pair<float, via_update_beam>, std::pair<double, via_update_beam>,                              \
       std::pair<float, via_update_beams<1>>, std::pair<double, via_update_beams<1>>,                  \
       std::pair<float, via_update_beams<4097>>, std::pair<double, via_update_beams<4097>>,            \
+      std::pair<float, via_update_beams<4097, dbm::fused_loop>>,                                      \
+      std::pair<double, via_update_beams<4097, dbm::staged_loop<128>>>,                               \
       std::pair<float, via_slots>, std::pair<double, via_slots>
 
 TEST_CASE_TEMPLATE("contract: rigid motions at any rotation move the loads with the pair", P,

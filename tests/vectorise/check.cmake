@@ -4,16 +4,19 @@
 # (beam_arrays.hpp) was vectorised.  No timing: the compiler's own report.
 execute_process(
   COMMAND ${CXX} -std=c++17 -O3 -DNDEBUG -march=x86-64-v3 -fno-math-errno -fno-trapping-math
-          -I${INCLUDE} -I${EIGEN} "-DDBM_EFFECTS=${EFFECTS}" -DDBM_SCALAR=${SCALAR}
+          -I${INCLUDE} -I${EIGEN} "-DDBM_EFFECTS=${EFFECTS}" -DDBM_SCALAR=${SCALAR} "-DDBM_LOOP=${LOOP}"
           -fopt-info-vec-optimized -c ${SOURCE} -o ${OUTPUT}
   RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE report)
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "compilation failed:\n${report}")
 endif()
-string(REGEX MATCH "beam_arrays\\.hpp:[0-9]+:[0-9]+: optimized: loop vectorized using [0-9]+ byte vectors"
-       hit "${report}")
-if(NOT hit)
-  message(FATAL_ERROR "the beam loop of update_beams<model<${EFFECTS}>, ${SCALAR}> was not vectorised "
-                      "(-march=x86-64-v3 -O3 -fno-math-errno -fno-trapping-math); the report:\n${report}")
+# Each loop of update_beams (LOOPS of them: 1 fused, 2 or 3 staged) must be
+# reported vectorised, at its own line.
+string(REGEX MATCHALL "beam_arrays\\.hpp:[0-9]+:[0-9]+: optimized: loop vectorized" hits "${report}")
+list(REMOVE_DUPLICATES hits)
+list(LENGTH hits count)
+if(count LESS LOOPS)
+  message(FATAL_ERROR "update_beams<model<${EFFECTS}>, ${LOOP}, ${SCALAR}>: ${count} of its ${LOOPS} loops "
+                      "vectorised (-march=x86-64-v3 -O3 -fno-math-errno -fno-trapping-math); the report:\n${report}")
 endif()
-message(STATUS "update_beams<model<${EFFECTS}>, ${SCALAR}>: ${hit}")
+message(STATUS "update_beams<model<${EFFECTS}>, ${LOOP}, ${SCALAR}>: ${hits}")

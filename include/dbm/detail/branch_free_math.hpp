@@ -20,6 +20,7 @@
 // 1e-9.
 #pragma once
 
+#include <dbm/detail/constants.hpp>
 #include <dbm/error.hpp>
 
 #include <cmath>
@@ -83,8 +84,9 @@ DBM_INLINE float atan_polynomial(float z) {
 /// atan2(+-0, 0) = +-0, atan2(+-0, negative) = +-pi.
 template <class T>
 DBM_INLINE T branch_free_atan2(T y, T x) {
-  const T pi = T(3.14159265358979323846), half_pi = T(1.57079632679489661923),
-          quarter_pi = T(0.785398163397448309616), tan_pi_8 = T(0.414213562373095048802);
+  // pi / 2 and pi / 4 by exact scalings of the one pi (the same bits as their literals).
+  const T pi = detail::pi<T>(), half_pi = T(0.5) * pi, quarter_pi = T(0.25) * pi,
+          tan_pi_8 = T(0.414213562373095048802);
   const T mx_ = -x, my_ = -y;
   const T ax = x < T(0) ? mx_ : x, ay = y < T(0) ? my_ : y;
   const T mx = ax > ay ? ax : ay, mn = ax > ay ? ay : ax;

@@ -776,8 +776,9 @@ private:
     const double G = m.E0 / (2 * (1 + m.nu));
     for (const auto& b : beams_) {
       const auto& p = b.bond.props;
-      const double L = double(p.L0), r = double(p.radius), pi = 3.14159265358979323846;
-      const double A = pi * r * r, I = pi * r * r * r * r / 4, J = 2 * I;
+      const double L = double(p.L0);
+      const dbm::detail::section_moments<double> sec = dbm::detail::circular_section(double(p.radius));
+      const double A = sec.A, I = sec.I, J = sec.J;
       const double A_axial = Model::closure ? std::max(A, double(b.A_voronoi)) : A;
       const double k_t = m.E0 * A_axial / L + 12 * m.E0 * I / (L * L * L);
       const double k_c = 6 * m.E0 * I / (L * L);

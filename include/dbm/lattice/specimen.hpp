@@ -97,6 +97,7 @@
 //   both scalings (plane_sum); docs/lattice.md gives them for the cylinder.
 #pragma once
 
+#include <dbm/detail/constants.hpp>
 #include <dbm/error.hpp>
 
 #include <Eigen/Core>
@@ -255,7 +256,7 @@ inline double dim_root(double x, int dim) { return dim == 2 ? std::sqrt(x) : cub
 /// cos and sin of 2 pi k / sides (sides a multiple of 8), by octant symmetry and
 /// Taylor series on [0, pi/4] (the first neglected term is below 1e-20).
 inline Eigen::Vector2d polygon_normal(int k, int sides) {
-  const double pi = 3.141592653589793238462643383279502884;
+  const double pi = dbm::detail::pi<double>();
   const int quarter = sides / 4, eighth = sides / 8;
   const int q = k / quarter, r = k % quarter;
   const auto cos_sin = [&](int j) {
@@ -519,7 +520,7 @@ inline void voronoi_cells(const region& r, const std::vector<Eigen::Vector3d>& m
 
   // Cylinder: the faces of the circumscribed regular 1024-gon, centre c, apothem R/d.
   const int sides = 1024;
-  const double pi = 3.141592653589793238462643383279502884;
+  const double pi = dbm::detail::pi<double>();
   const double cR = r.radius / d;
   const Eigen::Vector3d c = (Eigen::Vector3d(0, 0, 0) - r.lo) / d;
   const double dphi = 2 * pi / sides;
@@ -700,7 +701,7 @@ inline specimen build(const region& r, const specimen_options& o) {
     face_sum += bs.A_voronoi;
   }
   if (!s.beams.empty()) s.mean_face = face_sum / static_cast<double>(s.beams.size());
-  const double pi = 3.141592653589793238462643383279502884;
+  const double pi = dbm::detail::pi<double>();
   s.radius.resize(static_cast<std::size_t>(n));
   s.mass.resize(static_cast<std::size_t>(n));
   s.inertia.resize(static_cast<std::size_t>(n));
@@ -762,10 +763,10 @@ inline specimen build_specimen(const cylinder& c, const specimen_options& o) {
   r.lo = Eigen::Vector3d(-c.radius, -c.radius, 0);
   r.hi = Eigen::Vector3d(c.radius, c.radius, c.length);
   r.radius = c.radius;
-  r.measure = 3.141592653589793238462643383279502884 * c.radius * c.radius * c.length;
+  r.measure = dbm::detail::circular_section(c.radius).A * c.length;
   r.smallest = std::min(2 * c.radius, c.length);
   specimen s = detail::build(r, o);
-  s.section_area = 3.141592653589793238462643383279502884 * c.radius * c.radius;
+  s.section_area = dbm::detail::circular_section(c.radius).A;
   return s;
 }
 
@@ -843,7 +844,7 @@ inline specimen build_specimen(const plate& p, const specimen_options& o) {
 /// applies to the beam's own energy.
 inline double fracture_energy_factor(const beam_site& b, energy_scaling e) {
   if (e == energy_scaling::eq8) return 1.0;
-  const double A = 3.141592653589793238462643383279502884 * b.radius * b.radius;
+  const double A = dbm::detail::circular_section(b.radius).A;
   const double ratio = b.A_voronoi / A;
   return ratio * ratio;
 }
@@ -984,7 +985,7 @@ inline double covered_length(std::vector<std::pair<double, double>> iv, double l
 inline double mid_plane_area(const specimen& s, int axis) {
   if (axis < 0 || axis > 2) throw parameter_error("axis", axis, "0, 1 or 2");
   const Eigen::Vector3d e = s.bounds.sizes(), c = s.bounds.center();
-  const double pi = 3.141592653589793238462643383279502884;
+  const double pi = dbm::detail::pi<double>();
   switch (s.shape) {
     case specimen::kind::cylinder: {
       const double R = 0.5 * e.x();
@@ -1042,7 +1043,7 @@ inline lattice_diagnostics diagnose(const specimen& s, const diagnostics_options
   for (double f : o.face_fractions) dbm::detail::require_non_negative("face_fractions", f);
   for (double f : o.plane_face_fractions) dbm::detail::require_non_negative("plane_face_fractions", f);
   for (double t : o.q_thresholds) dbm::detail::require_positive("q_thresholds", t);
-  const double pi = 3.141592653589793238462643383279502884;
+  const double pi = dbm::detail::pi<double>();
 
   lattice_diagnostics g;
   g.elements = n;

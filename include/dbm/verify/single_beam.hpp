@@ -51,8 +51,7 @@ template <class T>
 single_beam_result run_single_beam(const single_beam_setup& s, double beta) {
   using V = Eigen::Matrix<T, 3, 1>;
   using Q = Eigen::Quaternion<T>;
-  const double pi = 3.14159265358979323846;
-  const double area = pi * s.radius * s.radius;
+  const double area = detail::circular_section(s.radius).A;
   element_state<T> e1{V::Zero(), Q::Identity()};
   element_state<T> e2{V(T(s.L0), T(0), T(0)), Q::Identity()};
   damaging_beam<T> beam = make_damaging_beam(
