@@ -198,10 +198,13 @@ void history(dbm_fuzz::input& in, const pair<T>& rest, dbm::damaging_beam<T>& be
                      {"dissipated_II", beam.dissipated_II}, {"before", W_II});
 
     // A broken beam transmits no moment, and no force unless closed (compressed).
+    // Without the damage effect the state is not read: a flagged beam is elastic.
     const T L = (e2.position - e1.position).norm();
-    if (before.broken) {
+    if (Model::damage && before.broken) {
       DBM_FUZZ_REQUIRE(l.moment_1.isZero(0) && l.moment_2.isZero(0), {"|moment_1|", l.moment_1.norm()});
-      if (!Model::closure || !(L < rest.L0))
+      // Closed: L < L0 to the rounding of the chord (the kernel forms it from the
+      // positions in its own order, so at L = L0 it may see one ulp of closure).
+      if (!Model::closure || !(L < rest.L0 * T(1 + 4 * dbm_fuzz::eps<T>())))
         DBM_FUZZ_REQUIRE(l.force_1.isZero(0) && l.force_2.isZero(0), {"|force_1|", l.force_1.norm()},
                          {"L", L}, {"L0", rest.L0});
     }

@@ -56,9 +56,11 @@ DBM_INLINE softening_terms<T> softening_of(const mixed_mode_state<T>& m) {
 /// and whether m is past the cut-off (eq 4).  The cut-off test
 /// excess >= lambda ln(100) and the fraction (de~ / open) exp(-excess / lambda)
 /// are written with one division, R = 1 / (open N), instead of three (a
-/// division is long, on the beam loop's dependent chain); (open R) = 1 / N: no
-/// overflow of excess P open for huge openings.  Below the elastic limit the
-/// fraction is exactly 1 (de~ N R may round below 1).
+/// division is long, on the beam loop's dependent chain): N R = 1 / open and
+/// P (open R) = 1 / lambda.  Grouped so for the limits: where open N overflows,
+/// R = 0 and both products are 0 (fraction 0, the beam is then far past its
+/// cut-off), never inf x 0; a huge excess / lambda gives exp(-inf) = 0.
+/// Below the elastic limit the fraction is exactly 1 (de~ N R may round below 1).
 /// (A bool beside a T in a returned struct kept it in memory, which stopped
 /// the beam loop's vectorisation: the flag is an out-parameter.)
 template <class T>
@@ -69,7 +71,7 @@ DBM_INLINE T damage_law(const mixed_mode_state<T>& m, bool& cut) {
   cut = excess * s.P >= s.N * ln_100<T>();
   const T open = select(m.opening > m.elastic_limit, m.opening, m.elastic_limit);
   const T R = T(1) / (open * s.N);
-  const T softened = (m.elastic_limit * s.N) * R * kernel_exp(T(-(excess * s.P) * (open * R)));
+  const T softened = m.elastic_limit * (s.N * R) * kernel_exp(T(-excess * (s.P * (open * R))));
   return select(excess > T(0), softened, T(1));
 }
 

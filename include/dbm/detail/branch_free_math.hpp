@@ -158,7 +158,10 @@ DBM_INLINE T branch_free_exp(T x) {
   // n as an integer from the low mantissa bits of `shifted` (no conversion
   // instruction, which AVX2 lacks for double -> int64).
   const I ni = bit_cast_value<I>(shifted) - bit_cast_value<I>(T(B::round_shift));
-  const T scale = bit_cast_value<T>(static_cast<I>((ni + B::bias) << B::mantissa));
+  // The shift on the unsigned type: a NaN x gives an arbitrary ni (the result
+  // is NaN through r all the same), and a left shift of a negative is undefined.
+  using U = std::make_unsigned_t<I>;
+  const T scale = bit_cast_value<T>(static_cast<U>(static_cast<U>(ni + B::bias) << B::mantissa));
   const T e = exp_polynomial(r) * scale;
   return x < B::exp_min ? T(0) : e;
 }
