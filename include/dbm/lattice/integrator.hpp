@@ -26,6 +26,8 @@
 #include <dbm/beam_arrays.hpp>
 #include <dbm/beam_update.hpp>
 #include <dbm/error.hpp>
+#include <dbm/lattice/checkpoint.hpp>
+#include <dbm/lattice/time_step.hpp>
 
 #include <Eigen/Geometry>
 
@@ -33,11 +35,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
 #include <functional>
-#include <iterator>
 #include <sstream>
 #include <limits>
 #include <string>
@@ -190,7 +188,7 @@ public:
     arrays_.reserve(beams_.size());
     for (const auto& b : beams_) arrays_.push_back(b);
     out_.resize(beams_.size());
-    dt_crit_ = critical_time_step(m);
+    dt_crit_ = T(critical_time_step(beams_, mass_, inertia_, m.E0, m.nu, Model::closure));
     dt_ = T(dt_ratio) * dt_crit_;
     compute_forces();
     const energies e0 = energy();
@@ -273,9 +271,9 @@ public:
 
   // ---- checkpoint and restart -------------------------------------------------
 
-  /// Format version of the checkpoint files this build writes and reads.
-  /// Version 2: the beam state as the kernel's field list (the broken flag a T).
-  static constexpr std::uint32_t checkpoint_version = 2;
+  /// Format version of the checkpoint files this build writes and reads
+  /// (checkpoint.hpp: the file's framing and checks).
+  static constexpr std::uint32_t checkpoint_version = checkpoint::version;
 
   /// Writes the state (elements, beams' damage, step, time, energies, group
   /// motions) to path: to path + ".tmp", then renamed, so an interruption never
@@ -285,41 +283,27 @@ public:
   /// and dt refuses a checkpoint of another one.  A 64-bit checksum covers it all.
   void save_checkpoint(const std::string& path) const {
     sync_beams();
-    // magic | version | payload size | payload | checksum of all before it
-    std::string payload;
-    put_value(payload, std::uint32_t(sizeof(T)));
-    put_value(payload, std::uint64_t(element_count()));
-    put_value(payload, std::uint64_t(beam_count()));
-    put_value(payload, std::uint64_t(group_count()));
-    put_value(payload, fingerprint());
-    put_value(payload, std::int64_t(steps_));
-    for (double v : {time_, external_work_, damping_work_, initial_energy_}) put_value(payload, v);
-    for (const auto* a : {&position_, &velocity_, &omega_, &force_, &torque_}) put_array(payload, *a);
-    for (const auto& q : orientation_) put(payload, q.coeffs().data(), 4 * sizeof(T));
+    checkpoint::writer w;
+    w.value(std::uint32_t(sizeof(T)));
+    w.value(std::uint64_t(element_count()));
+    w.value(std::uint64_t(beam_count()));
+    w.value(std::uint64_t(group_count()));
+    w.value(fingerprint());
+    w.value(std::int64_t(steps_));
+    for (double v : {time_, external_work_, damping_work_, initial_energy_}) w.value(v);
+    for (const auto* a : {&position_, &velocity_, &omega_, &force_, &torque_})
+      for (const auto& v : *a) w.raw(v.data(), 3 * sizeof(T));
+    for (const auto& q : orientation_) w.raw(q.coeffs().data(), 4 * sizeof(T));
     // Each beam's state, field by field of the kernel's field list (beam_kernel.hpp).
     for (std::size_t k = 0; k < beams_.size(); ++k) {
-      const beam_state<T> s = arrays_.state(k);
-      for_each_field(s, [&](const char*, const T& v) { put_value(payload, v); });
+      const beam_state<T> st = arrays_.state(k);
+      for_each_field(st, [&](const char*, const T& v) { w.value(v); });
     }
     for (const auto& g : groups_) {
-      put(payload, g.current.data(), sizeof g.current);
-      put(payload, g.displacement.data(), sizeof g.displacement);
+      w.raw(g.current.data(), sizeof g.current);
+      w.raw(g.displacement.data(), sizeof g.displacement);
     }
-    std::string buf;
-    put(buf, checkpoint_magic, sizeof checkpoint_magic);
-    put_value(buf, checkpoint_version);
-    put_value(buf, std::uint64_t(payload.size()));
-    buf += payload;
-    put_value(buf, checksum(buf.data(), buf.size()));
-    const std::string tmp = path + ".tmp";
-    {
-      std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-      f.write(buf.data(), std::streamsize(buf.size()));
-      f.flush();
-      if (!f) throw dbm::io_error("dbm: cannot write checkpoint '" + tmp + "'");
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0)
-      throw dbm::io_error("dbm: cannot rename checkpoint '" + tmp + "' to '" + path + "'");
+    checkpoint::write_file(path, w.bytes);
   }
 
   /// Restores a state written by save_checkpoint into this integrator, which must
@@ -327,55 +311,36 @@ public:
   /// why) a file of another format version or scalar type, of another lattice,
   /// truncated, or corrupted (checksum); the state is unchanged then.
   void load_checkpoint(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw dbm::io_error("dbm: cannot open checkpoint '" + path + "'");
-    const std::string buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    const std::string where = "dbm: checkpoint '" + path + "' ";
-    constexpr std::size_t head = sizeof checkpoint_magic + 4 + 8;
-    if (buf.size() < sizeof checkpoint_magic ||
-        std::memcmp(buf.data(), checkpoint_magic, sizeof checkpoint_magic) != 0)
-      throw dbm::io_error(where + "is not a dbm checkpoint");
-    if (buf.size() < head) throw dbm::io_error(where + "is truncated in its header");
-    std::size_t at = sizeof checkpoint_magic;
-    const auto version = get_value<std::uint32_t>(buf, at);
-    if (version != checkpoint_version)
-      throw dbm::io_error(where + "has format version " + std::to_string(version) +
-                               "; this build reads version " + std::to_string(checkpoint_version));
-    // File integrity first (size, checksum), then whether it is this lattice's.
-    const auto payload = get_value<std::uint64_t>(buf, at);
-    if (payload > buf.size() || buf.size() - head < payload + 8)
-      throw dbm::io_error(where + "is truncated: " + std::to_string(buf.size()) + " of " +
-                               std::to_string(head + payload + 8) + " bytes");
-    if (buf.size() != head + payload + 8)
-      throw dbm::io_error(where + "has " + std::to_string(buf.size() - head - payload - 8) +
-                               " trailing bytes");
-    if (peek_value<std::uint64_t>(buf, head + payload) != checksum(buf.data(), head + payload))
-      throw dbm::io_error(where + "is corrupted (checksum mismatch)");
-    const auto scalar_size = get_value<std::uint32_t>(buf, at);
-    const auto ne = get_value<std::uint64_t>(buf, at), nb = get_value<std::uint64_t>(buf, at),
-               ng = get_value<std::uint64_t>(buf, at), fp = get_value<std::uint64_t>(buf, at);
-    if (scalar_size != sizeof(T) || ne != std::uint64_t(element_count()) ||
-        nb != std::uint64_t(beam_count()) || ng != std::uint64_t(group_count()) ||
-        fp != fingerprint() || payload != payload_size())
-      throw dbm::io_error(where + "is of another lattice, scalar type, time step or group set (" +
-                               std::to_string(ne) + " elements, " + std::to_string(nb) + " beams, " +
-                               std::to_string(ng) + " groups, " + std::to_string(scalar_size) +
-                               "-byte scalars)");
-    steps_ = long(get_value<std::int64_t>(buf, at));
-    for (double* v : {&time_, &external_work_, &damping_work_, &initial_energy_}) *v = get_value<double>(buf, at);
-    for (auto* a : {&position_, &velocity_, &omega_, &force_, &torque_}) get_array(buf, at, *a);
-    for (auto& q : orientation_) get(buf, at, q.coeffs().data(), 4 * sizeof(T));
+    // The file's own checks first (checkpoint.hpp), then whether it is this lattice's.
+    const std::string payload = checkpoint::read_file(path);
+    if (payload.size() < 4 + 4 * 8)
+      throw dbm::io_error(checkpoint::about(path) + "has a payload of " + std::to_string(payload.size()) +
+                          " bytes, shorter than its header");
+    checkpoint::reader r{payload};
+    const auto scalar_size = r.value<std::uint32_t>();
+    const auto ne = r.value<std::uint64_t>(), nb = r.value<std::uint64_t>(), ng = r.value<std::uint64_t>(),
+               fp = r.value<std::uint64_t>();
+    if (payload.size() != payload_size() || scalar_size != sizeof(T) || ne != std::uint64_t(element_count()) ||
+        nb != std::uint64_t(beam_count()) || ng != std::uint64_t(group_count()) || fp != fingerprint())
+      throw dbm::io_error(checkpoint::about(path) + "is of another lattice, scalar type, time step or group set (" +
+                          std::to_string(ne) + " elements, " + std::to_string(nb) + " beams, " +
+                          std::to_string(ng) + " groups, " + std::to_string(scalar_size) + "-byte scalars)");
+    steps_ = long(r.value<std::int64_t>());
+    for (double* v : {&time_, &external_work_, &damping_work_, &initial_energy_}) *v = r.value<double>();
+    for (auto* a : {&position_, &velocity_, &omega_, &force_, &torque_})
+      for (auto& v : *a) r.raw(v.data(), 3 * sizeof(T));
+    for (auto& q : orientation_) r.raw(q.coeffs().data(), 4 * sizeof(T));
     // Every beam's state is overwritten in both copies: nothing to synchronise.
     for (std::size_t k = 0; k < beams_.size(); ++k) {
-      beam_state<T> s;
-      for_each_field(s, [&](const char*, T& v) { v = get_value<T>(buf, at); });
-      arrays_.set_state(k, s);
-      set_kernel_state(beams_[k], s);
+      beam_state<T> st;
+      for_each_field(st, [&](const char*, T& v) { v = r.value<T>(); });
+      arrays_.set_state(k, st);
+      set_kernel_state(beams_[k], st);
     }
     beams_stale_ = false;
     for (auto& g : groups_) {
-      get(buf, at, g.current.data(), sizeof g.current);
-      get(buf, at, g.displacement.data(), sizeof g.displacement);
+      r.raw(g.current.data(), sizeof g.current);
+      r.raw(g.displacement.data(), sizeof g.displacement);
     }
     checkpoint_step_ = steps_;
   }
@@ -708,43 +673,6 @@ private:
     throw numerical_error(os.str(), steps_ + 1, e, beam);
   }
 
-  // Checkpoint encoding: native byte order, raw scalars (bit-identical restart).
-  static constexpr char checkpoint_magic[8] = {'D', 'B', 'M', 'C', 'K', 'P', 'T', '\0'};
-  static void put(std::string& b, const void* p, std::size_t n) {
-    b.append(static_cast<const char*>(p), n);
-  }
-  template <class V>
-  static void put_value(std::string& b, const V& v) {
-    put(b, &v, sizeof v);
-  }
-  static void put_array(std::string& b, const std::vector<vec3<T>>& a) {
-    for (const auto& v : a) put(b, v.data(), 3 * sizeof(T));
-  }
-  static void get(const std::string& b, std::size_t& at, void* p, std::size_t n) {
-    std::memcpy(p, b.data() + at, n);
-    at += n;
-  }
-  template <class V>
-  static V peek_value(const std::string& b, std::size_t at) {
-    V v;
-    std::memcpy(&v, b.data() + at, sizeof v);
-    return v;
-  }
-  template <class V>
-  static V get_value(const std::string& b, std::size_t& at) {
-    V v;
-    get(b, at, &v, sizeof v);
-    return v;
-  }
-  static void get_array(const std::string& b, std::size_t& at, std::vector<vec3<T>>& a) {
-    for (auto& v : a) get(b, at, v.data(), 3 * sizeof(T));
-  }
-  /// FNV-1a, 64 bits.
-  static std::uint64_t checksum(const char* p, std::size_t n) {
-    std::uint64_t h = 1469598103934665603ull;
-    for (std::size_t k = 0; k < n; ++k) h = (h ^ std::uint8_t(p[k])) * 1099511628211ull;
-    return h;
-  }
   std::size_t payload_size() const {
     const std::size_t n = std::size_t(element_count()), nb = std::size_t(beam_count());
     return 4 + 4 * 8 + 8 + 4 * 8 + n * (15 + 4) * sizeof(T) + nb * beam_state<T>::count * sizeof(T) +
@@ -752,48 +680,16 @@ private:
   }
   /// The lattice a checkpoint belongs to: topology, rest geometry, moduli, masses, dt.
   std::uint64_t fingerprint() const {
-    std::string b;
-    put_value(b, dt_);
-    for (const auto& m : mass_) put_value(b, m);
+    checkpoint::writer w;
+    w.value(dt_);
+    for (const auto& m : mass_) w.value(m);
     // Every beam's indices and every constant of the kernel's field list.
     for (const auto& x : beams_) {
-      put_value(b, x.bond.i), put_value(b, x.bond.j);
+      w.value(x.bond.i), w.value(x.bond.j);
       const beam_constants<T> c = kernel_constants(x);
-      for_each_field(c, [&](const char*, const T& v) { put_value(b, v); });
+      for_each_field(c, [&](const char*, const T& v) { w.value(v); });
     }
-    return checksum(b.data(), b.size());
-  }
-
-  /// Upper bound of the highest angular frequency of the linearised lattice by
-  /// Gershgorin's theorem on M^-1/2 K M^-1/2, every beam's axial, shear,
-  /// bending, coupling and torsion stiffness added to every row of its two
-  /// elements whatever its direction (so never optimistic).  Velocity Verlet is
-  /// stable for dt < 2 / omega_max.  With closure, a contact pair can be as
-  /// stiff as E0 A_voronoi / L0.
-  T critical_time_step(const material& m) const {
-    const int n = element_count();
-    std::vector<double> row_t(n, 0.0), row_r(n, 0.0);
-    const double G = m.E0 / (2 * (1 + m.nu));
-    for (const auto& b : beams_) {
-      const auto& p = b.bond.props;
-      const double L = double(p.L0);
-      const dbm::detail::section_moments<double> sec = dbm::detail::circular_section(double(p.radius));
-      const double A = sec.A, I = sec.I, J = sec.J;
-      const double A_axial = Model::closure ? std::max(A, double(b.A_voronoi)) : A;
-      const double k_t = m.E0 * A_axial / L + 12 * m.E0 * I / (L * L * L);
-      const double k_c = 6 * m.E0 * I / (L * L);
-      const double k_rr = 4 * m.E0 * I / L + G * J / L, k_rr2 = 2 * m.E0 * I / L + G * J / L;
-      const int i = b.bond.i, j = b.bond.j;
-      const double mi = double(mass_[i]), mj = double(mass_[j]);
-      const double Ii = double(inertia_[i]), Ij = double(inertia_[j]);
-      row_t[i] += k_t / mi + k_t / std::sqrt(mi * mj) + k_c / std::sqrt(mi * Ii) + k_c / std::sqrt(mi * Ij);
-      row_t[j] += k_t / mj + k_t / std::sqrt(mi * mj) + k_c / std::sqrt(mj * Ij) + k_c / std::sqrt(mj * Ii);
-      row_r[i] += k_rr / Ii + k_rr2 / std::sqrt(Ii * Ij) + k_c / std::sqrt(Ii * mi) + k_c / std::sqrt(Ii * mj);
-      row_r[j] += k_rr / Ij + k_rr2 / std::sqrt(Ii * Ij) + k_c / std::sqrt(Ij * mj) + k_c / std::sqrt(Ij * mi);
-    }
-    double lambda = 0;
-    for (int i = 0; i < n; ++i) lambda = std::max({lambda, row_t[i], row_r[i]});
-    return T(2.0 / std::sqrt(lambda));
+    return checkpoint::checksum(w.bytes.data(), w.bytes.size());
   }
 
   std::vector<vec3<T>> position_, velocity_, omega_, force_, torque_;

@@ -1,0 +1,119 @@
+// dbm — the checkpoint file format of the reference lattice integrator
+// (docs/robustness.md, "Checkpoints").
+//
+// A file is  magic | format version | payload size | payload | checksum,
+// native byte order and raw scalars (a restart continues bit for bit), the
+// checksum (64-bit FNV-1a) over everything before it.  What the payload holds
+// is the integrator's business (integrator::save_checkpoint); this header
+// frames it, writes it atomically (a temporary file, then a rename) and, on
+// reading, refuses with dbm::io_error naming the file what is not such a file,
+// another format version, a truncated or a corrupted one.
+#pragma once
+
+#include <dbm/error.hpp>
+
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+namespace dbm {
+namespace lattice {
+namespace checkpoint {
+
+/// Format version this build writes and reads.  2: the beam state is the
+/// kernel's field list (beam_kernel.hpp), in its order.
+inline constexpr std::uint32_t version = 2;
+inline constexpr char magic[8] = {'D', 'B', 'M', 'C', 'K', 'P', 'T', '\0'};
+
+/// FNV-1a, 64 bits.
+inline std::uint64_t checksum(const char* p, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t k = 0; k < n; ++k) h = (h ^ std::uint8_t(p[k])) * 1099511628211ull;
+  return h;
+}
+
+/// Appends raw values to a byte string.
+struct writer {
+  std::string bytes;
+  void raw(const void* p, std::size_t n) { bytes.append(static_cast<const char*>(p), n); }
+  template <class V>
+  void value(const V& v) {
+    raw(&v, sizeof v);
+  }
+};
+
+/// Reads raw values back, in the order they were written.  The caller checks
+/// the payload's size first (read_file, then the integrator's expected size).
+struct reader {
+  const std::string& bytes;
+  std::size_t at = 0;
+  void raw(void* p, std::size_t n) {
+    std::memcpy(p, bytes.data() + at, n);
+    at += n;
+  }
+  template <class V>
+  V value() {
+    V v;
+    raw(&v, sizeof v);
+    return v;
+  }
+};
+
+/// "dbm: checkpoint 'path' ": the start of every message about that file.
+inline std::string about(const std::string& path) { return "dbm: checkpoint '" + path + "' "; }
+
+/// Frames the payload and writes it to path through path + ".tmp" and a rename,
+/// so that an interrupted write leaves the previous checkpoint whole.
+inline void write_file(const std::string& path, const std::string& payload) {
+  writer w;
+  w.raw(magic, sizeof magic);
+  w.value(version);
+  w.value(std::uint64_t(payload.size()));
+  w.bytes += payload;
+  w.value(checksum(w.bytes.data(), w.bytes.size()));
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f.write(w.bytes.data(), std::streamsize(w.bytes.size()));
+    f.flush();
+    if (!f) throw dbm::io_error("dbm: cannot write checkpoint '" + tmp + "'");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw dbm::io_error("dbm: cannot rename checkpoint '" + tmp + "' to '" + path + "'");
+}
+
+/// The payload of the checkpoint at path, after the file's own checks: its
+/// magic, its format version, its size, its checksum (in that order: integrity
+/// before meaning).
+inline std::string read_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw dbm::io_error("dbm: cannot open checkpoint '" + path + "'");
+  const std::string buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::string where = about(path);
+  constexpr std::size_t head = sizeof magic + 4 + 8;
+  if (buf.size() < sizeof magic || std::memcmp(buf.data(), magic, sizeof magic) != 0)
+    throw dbm::io_error(where + "is not a dbm checkpoint");
+  if (buf.size() < head) throw dbm::io_error(where + "is truncated in its header");
+  reader r{buf, sizeof magic};
+  const auto v = r.value<std::uint32_t>();
+  if (v != version)
+    throw dbm::io_error(where + "has format version " + std::to_string(v) + "; this build reads version " +
+                        std::to_string(version));
+  const auto payload = r.value<std::uint64_t>();
+  if (payload > buf.size() || buf.size() - head < payload + 8)
+    throw dbm::io_error(where + "is truncated: " + std::to_string(buf.size()) + " of " +
+                        std::to_string(head + payload + 8) + " bytes");
+  if (buf.size() != head + payload + 8)
+    throw dbm::io_error(where + "has " + std::to_string(buf.size() - head - payload - 8) + " trailing bytes");
+  reader tail{buf, std::size_t(head + payload)};
+  if (tail.value<std::uint64_t>() != checksum(buf.data(), std::size_t(head + payload)))
+    throw dbm::io_error(where + "is corrupted (checksum mismatch)");
+  return buf.substr(head, std::size_t(payload));
+}
+
+}  // namespace checkpoint
+}  // namespace lattice
+}  // namespace dbm
