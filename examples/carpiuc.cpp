@@ -7,7 +7,7 @@
 //           [common options]
 //
 // Set-up, parameters (Table 5, F_D, weakened corner beams) and measurements:
-// examples/common/carpiuc_test.hpp.  Without --loading the built-in path of the
+// include/dbm/verify/carpiuc_test.hpp.  Without --loading the built-in path of the
 // chosen notch runs (the benchmark's sequence, qualitatively); --loading reads
 // the edges' histories from CSV (columns time_s, bottom_uy_m, bottom_uz_m,
 // bottom_rx_rad, top_uy_m, top_uz_m, top_rx_rad), times multiplied by
@@ -16,7 +16,7 @@
 // time), at the end of each stage DIR/damage_<k>.csv (beam midpoints, D,
 // broken, F_D) and DIR/vtk/damage_<k>_*.vtp, and DIR/summary.json.  Plots:
 // scripts/plot_carpiuc.py OUT.png DIR... (forces), --damage OUT.png DIR (stages).  Exit status 0, or 1 on an error.
-#include "common/carpiuc_test.hpp"
+#include <dbm/verify/carpiuc_test.hpp>
 #include "common/example_cli.hpp"
 
 #include <cstdio>

@@ -5,7 +5,7 @@
 //                    [--dt-ratio R] [--damping C] [--max-strain S] [--checkpoint-every K]
 //                    [--drop-faces THETA] [common options]
 //
-// Set-up and measurements: examples/common/cylinder_test.hpp (free ends moving at
+// Set-up and measurements: include/dbm/verify/cylinder_test.hpp (free ends moving at
 // +-V/2); --drop-faces THETA: no beam on the Voronoi faces below THETA x the
 // mean face (dbm::lattice::specimen_options::drop_faces).  The run stops when
 // the stress has fallen below 1% of its peak past twice the peak strain (or at

@@ -2,7 +2,7 @@
 // (cylinder_tension, convergence, tension_compression, cylinder_compression).
 #pragma once
 
-#include "cylinder_test.hpp"
+#include <dbm/verify/cylinder_test.hpp>
 #include "example_cli.hpp"
 
 #include <string>

@@ -38,7 +38,12 @@
 #include <vector>
 
 namespace dbm {
+namespace verify {}
 namespace examples {
+// The verification harnesses (include/dbm/verify/) are the programs' model:
+// their names are reachable as dbm::examples:: too, beside the command line's.
+using namespace verify;
+
 
 struct common_options {
   bool quick = false;

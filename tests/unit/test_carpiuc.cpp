@@ -1,5 +1,5 @@
 // The Carpiuc notched plates of paper section 4 at a quick size
-// (examples/common/carpiuc_test.hpp, the code of the carpiuc program), the
+// (include/dbm/verify/carpiuc_test.hpp, the code of the carpiuc program), the
 // built-in loading paths: the crack initiates in the weakened zone of the
 // notch corner (and, for the double notch, at the right notch first); the
 // shear reversal turns the damaged band; with closure the closed crack of the
@@ -10,7 +10,7 @@
 //
 // Under AddressSanitizer (minutes per run at -O1) only the reader's checks run.
 #ifdef DBM_TEST_HAVE_SPECIMEN
-#include "../../examples/common/carpiuc_test.hpp"
+#include <dbm/verify/carpiuc_test.hpp>
 
 #include "support.hpp"
 
@@ -29,7 +29,7 @@
 
 namespace {
 
-namespace ex = dbm::examples;
+namespace ex = dbm::verify;
 
 std::string write_file(const std::string& name, const std::string& text) {
   const std::string p = "carpiuc_test_" + name + ".csv";

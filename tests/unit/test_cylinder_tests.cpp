@@ -1,5 +1,5 @@
 // The specimen tests of paper section 3 at a small size (300 elements, fast
-// loading; examples/common/cylinder_test.hpp, the code of the example
+// loading; include/dbm/verify/cylinder_test.hpp, the code of the example
 // programs): tension to complete failure with localised damage, G_f in its
 // measured band, compressive strength a multiple of the tensile one, clamped
 // ends stronger than free ones, the unilateral stiffness recovery with closure
@@ -12,7 +12,7 @@
 // AddressSanitizer at -O1: there (GCC and Clang define __SANITIZE_ADDRESS__ or
 // report the feature) only the input checks and one tiny run are kept.
 #ifdef DBM_TEST_HAVE_SPECIMEN
-#include "../../examples/common/cylinder_test.hpp"
+#include <dbm/verify/cylinder_test.hpp>
 
 #include "support.hpp"
 
@@ -30,7 +30,7 @@
 
 namespace {
 
-namespace ex = dbm::examples;
+namespace ex = dbm::verify;
 
 // 300 elements: 1822 beams for seed 1.  Tension at 100 mm/s, compression at
 // 250 mm/s (its peak strain is 10x larger): docs/verification.md, "Tests".

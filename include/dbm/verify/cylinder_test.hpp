@@ -2,8 +2,9 @@
 // 35 mm, axis z): set-up, end groups, stress and strain, loading programs and
 // the quantities the paper reads off the curves.  The example programs
 // (cylinder_tension, convergence, tension_compression, cylinder_compression)
-// and tests/unit/test_cylinder_tests.cpp run the same code.  Needs the
-// specimen builder (voro++) and nothing of the examples' command line.
+// are command lines over it, and tests/unit/test_cylinder_tests.cpp runs the
+// same code.  Needs the specimen builder (voro++, CMake target dbm::specimen)
+// and nothing of the examples' command line.
 //
 // Set-up: the elements within one minimum distance (end_depth of them) of each
 // end face form the end groups ("bottom", "top").  They move axially at -+ speed / 2, so that the
@@ -33,7 +34,7 @@
 #include <vector>
 
 namespace dbm {
-namespace examples {
+namespace verify {
 
 /// Damage, both pseudo modes, closure (the paper's model).
 using with_closure = dbm::model<dbm::effect::all>;
@@ -469,5 +470,5 @@ private:
   std::vector<written> labels_;
 };
 
-}  // namespace examples
+}  // namespace verify
 }  // namespace dbm

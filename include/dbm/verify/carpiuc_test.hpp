@@ -1,6 +1,7 @@
 // The mixed-mode notched plates of paper section 4 (the Carpiuc benchmark):
-// set-up, loading paths, measurements.  The example program carpiuc and
-// tests/unit/test_carpiuc.cpp run this code.  Needs the specimen builder.
+// set-up, loading paths, measurements.  The example program carpiuc is a
+// command line over it and tests/unit/test_carpiuc.cpp runs the same code.
+// Needs the specimen builder (voro++, CMake target dbm::specimen).
 //
 // Specimen (paper Fig. 22): a mortar plate 200 x 200 mm, 50 mm thick, in the
 // y-z plane (y across, z up), one layer of Voronoi cells, out-of-plane motion
@@ -37,7 +38,7 @@
 #include <dbm/lattice/elastic.hpp>
 #include <dbm/lattice/specimen.hpp>
 
-#include "cylinder_test.hpp"  // with_closure, without_closure
+#include <dbm/verify/cylinder_test.hpp>  // with_closure, without_closure
 
 #include <algorithm>
 #include <chrono>
@@ -52,7 +53,7 @@
 #include <vector>
 
 namespace dbm {
-namespace examples {
+namespace verify {
 
 /// The paper's model of section 4 in 2D: damage, both pseudo modes, closure,
 /// the corrective factor F_D, a planar scene.
@@ -568,5 +569,5 @@ carpiuc_result run_carpiuc(const carpiuc_options& o, const carpiuc_specimen& c, 
   return r;
 }
 
-}  // namespace examples
+}  // namespace verify
 }  // namespace dbm
