@@ -98,7 +98,7 @@ def main():
 
     flags = open("/proc/cpuinfo").read()
     native = "AVX-512 (avx512f)" if " avx512f" in flags else ("AVX2" if " avx2" in flags else "SSE")
-    lines = [BEGIN, "", "## Vector widths: the per-beam update compiled for AVX-512 and for AVX2", ""]
+    lines = ["## Vector widths: the per-beam update compiled for AVX-512 and for AVX2", ""]
     lines.append(
         f"Machine: {benchlib.cpu_model()}, {benchlib.core_count()[0]} logical CPUs, native vector "
         f"width {native}; 'native' is `-march=native`, 'AVX2' is `-march=x86-64-v3` run on the same CPU "
