@@ -33,23 +33,11 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 
 namespace dbm {
 
-namespace detail {
-
-/// C++20's std::type_identity: keeps scalar arguments out of template argument
-/// deduction, so that make_beam_bond(..., 30e9, 0.2, r) works for T = float
-/// and for dual numbers.
-template <class T>
-struct type_identity {
-  using type = T;
-};
-template <class T>
-using type_identity_t = typename type_identity<T>::type;
-
-}  // namespace detail
 
 /// Kinematic state of one element as the beam kernel sees it.
 /// `orientation` maps the element's body frame to the world frame; it must be a
@@ -85,6 +73,11 @@ beam_properties<T> make_beam_properties(const T& L0, const detail::type_identity
   detail::require_positive("radius", radius);
   detail::require_positive("E0", E0);
   detail::require_open_interval("nu", nu, -1.0, 0.5);
+  // The section's moments hold r^4: refused where T cannot (double r < ~1e-77 or
+  // > ~1e77 m, float r < ~1e-10 or > ~1e9 m), rather than NaN or lost digits later.
+  const detail::section_moments<T> sec = detail::circular_section(T(radius));
+  detail::require_representable("pi r^2 (section area)", sec.A);
+  detail::require_representable("pi r^4 / 4 (second moment of area)", sec.I);
   return beam_properties<T>{L0, radius, E0, nu};
 }
 
@@ -122,24 +115,74 @@ Eigen::Quaternion<T> frame_from_axis(const Eigen::Matrix<T, 3, 1>& n) {
 
 }  // namespace detail
 
+namespace detail {
+
+/// Set-up checks of the element states (parameter_error naming the quantity).
+template <class T>
+void require_finite_state(const char* name, const Eigen::Matrix<T, 3, 1>& x) {
+  for (int c = 0; c < 3; ++c)
+    if (!std::isfinite(to_double(x[c]))) throw parameter_error(name, to_double(x[c]), "finite coordinates");
+}
+/// An orientation must be a finite quaternion of norm in [1e-3, 1e3]: its
+/// rotation is then well defined (a non-unit one is normalised at set-up); a
+/// near-zero one is numerical noise, not a rotation.
+template <class T>
+void require_orientation(const char* name, const Eigen::Quaternion<T>& q) {
+  double n2 = 0;
+  for (int c = 0; c < 4; ++c) {
+    const double v = to_double(q.coeffs()[c]);
+    if (!std::isfinite(v)) throw parameter_error(name, v, "a quaternion of finite components");
+    n2 += v * v;
+  }
+  const double n = std::sqrt(n2);
+  if (!(n >= 1e-3 && n <= 1e3))
+    throw parameter_error(name, n, "a quaternion of norm in [1e-3, 1e3] (normalised at set-up)",
+                          "is the norm of a quaternion that is no rotation");
+}
+/// |d| without overflow or underflow of the squares: scaled by the power of
+/// two of its largest component (exact, so the same bits as the kernel's
+/// chord, which is scaled by that of L0; both are the plain sum's bits
+/// wherever it is finite).
+template <class T>
+T chord_length(const Eigen::Matrix<T, 3, 1>& d) {
+  using std::sqrt;
+  if constexpr (std::is_floating_point_v<T>) {
+    const T m = std::max({std::abs(d.x()), std::abs(d.y()), std::abs(d.z())});
+    if (!(m > T(0)) || !std::isfinite(m)) return m;
+    const int e = std::ilogb(m);
+    const Eigen::Matrix<T, 3, 1> s(std::scalbn(d.x(), -e), std::scalbn(d.y(), -e), std::scalbn(d.z(), -e));
+    return std::scalbn(sqrt(s.x() * s.x() + s.y() * s.y() + s.z() * s.z()), e);
+  } else {
+    return sqrt(d.x() * d.x() + d.y() * d.y() + d.z() * d.z());
+  }
+}
+
+}  // namespace detail
+
 /// Creates the bond between elements i and j in their current (rest) states
 /// (docs/model.md section 2: the end frames relative to each element are stored now).
 /// L0 is the current distance of the centres.  Throws dbm::parameter_error
-/// naming "L0" if the elements coincide, and as make_beam_properties() for the
-/// material.  Precondition: unit orientation quaternions.
+/// naming "L0" if the elements coincide, naming the position or orientation of
+/// an element that is not finite (or whose quaternion is near zero: norms in
+/// [1e-3, 1e3] are accepted and normalised), and as make_beam_properties() for
+/// the material.  The per-step kernels then need unit quaternions.
 template <class T>
 beam_bond<T> make_beam_bond(int i, int j, const element_state<T>& e1, const element_state<T>& e2,
                             const detail::type_identity_t<T>& E0,
                             const detail::type_identity_t<T>& nu,
                             const detail::type_identity_t<T>& radius) {
-  using std::sqrt;
   const Eigen::Matrix<T, 3, 1> d = e2.position - e1.position;
-  const T L0 = sqrt(d.squaredNorm());
+  detail::require_finite_state("position of element i", e1.position);
+  detail::require_finite_state("position of element j", e2.position);
+  detail::require_orientation("orientation of element i", e1.orientation);
+  detail::require_orientation("orientation of element j", e2.orientation);
+  const T L0 = detail::chord_length(d);
   detail::require_positive("L0", L0);
   const beam_properties<T> props = make_beam_properties<T>(L0, radius, E0, nu);
   const Eigen::Matrix<T, 3, 1> axis = d / L0;
   const Eigen::Quaternion<T> frame = detail::frame_from_axis<T>(axis);
-  // For a unit quaternion the conjugate is the inverse.
+  // For a unit quaternion the conjugate is the inverse; a non-unit one is the
+  // rotation it represents (normalised below, through r1 and r2).
   Eigen::Quaternion<T> r1 = e1.orientation.conjugate() * frame;
   Eigen::Quaternion<T> r2 = e2.orientation.conjugate() * frame;
   r1 = Eigen::Quaternion<T>(r1.coeffs() / sqrt(r1.coeffs().squaredNorm()));

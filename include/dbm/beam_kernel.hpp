@@ -31,7 +31,9 @@
 #include <dbm/mixed_mode.hpp>
 #include <dbm/pseudo_modes.hpp>
 
+#include <cmath>
 #include <cstddef>
+#include <limits>
 #include <string>
 
 namespace dbm {
@@ -94,31 +96,6 @@ struct damaging_beam {
   /// the Carpiuc plates), 1 is the plain law.
   T damage_factor{1};
 };
-
-/// Set up a beam between elements i and j at their current states (rest
-/// length = current distance).  Validates every parameter (parameter_error); a
-/// snap-back law is reported with the element indices and the smallest
-/// admissible G_f_I.
-template <class T>
-damaging_beam<T> make_damaging_beam(int i, int j, const element_state<T>& e1,
-                                    const element_state<T>& e2, const T& E0, const T& nu,
-                                    const T& radius, const T& A_voronoi,
-                                    const damage_parameters<T>& params,
-                                    shear_stiffness_form form = shear_stiffness_form::euler_bernoulli) {
-  damaging_beam<T> b;
-  b.bond = make_beam_bond(i, j, e1, e2, E0, nu, radius);
-  detail::require_positive("A_voronoi", A_voronoi);
-  b.A_voronoi = A_voronoi;
-  const beam_section<T> s{b.bond.props.L0, radius, E0, nu, A_voronoi};
-  try {
-    b.modes = make_pseudo_mode_constants(s, params, form);
-  } catch (const parameter_error& e) {
-    throw parameter_error(e.name(), e.value(), e.admissible(),
-                          "(beam " + std::to_string(i) + "-" + std::to_string(j) +
-                              "): " + std::string(e.what()));
-  }
-  return b;
-}
 
 // ---- the one field list ------------------------------------------------------------
 // What the kernel reads per beam (constants) and reads and writes (state), one
@@ -204,6 +181,58 @@ beam_constants<T> kernel_constants(const damaging_beam<T>& b) {
   c.K_closure = closure_stiffness(T(1), p.E0, b.A_voronoi, p.L0);
   c.damage_factor = b.damage_factor;
   return c;
+}
+
+namespace detail {
+
+/// Refuses at set-up a beam whose kernel constants the scalar type cannot hold
+/// (parameter_error naming the constant): every one finite, the stiffnesses,
+/// lengths and energies also normal (not 0 nor subnormal), and so are the
+/// shear and coupling stiffnesses the local forces form from them
+/// (6 E0 I / L0^2 = 3 EI2_L0 / L0, 12 E0 I / L0^3).  E.g. float E0 I overflows
+/// for a beam of 1e8 m, double r^4 underflows for one of 1e-77 m.
+template <class T>
+void require_representable(const beam_constants<T>& c) {
+  for_each_field(c, [&](const char* name, const T& v) {
+    const std::string n(name);
+    const bool frame = n.size() == 3 && n[0] == 'r' && (n[1] == '1' || n[1] == '2');
+    require_representable(n, v, !frame && n != "damage_factor");
+  });
+  const T coupling = T(3) * c.EI2_L0 / c.L0, shear = T(2) * coupling / c.L0;
+  require_representable("6 E0 I / L0^2", coupling);
+  require_representable("12 E0 I / L0^3", shear);
+}
+
+}  // namespace detail
+
+/// Set up a beam between elements i and j at their current states (rest
+/// length = current distance).  Validates every parameter (parameter_error); a
+/// snap-back law is reported with the element indices and the smallest
+/// admissible G_f_I.  Scalars may be of any arithmetic type (converted to T:
+/// make_damaging_beam(i, j, float_states..., 30e9, 0.2, ...) builds a float beam).
+template <class T, class P>
+damaging_beam<T> make_damaging_beam(int i, int j, const element_state<T>& e1,
+                                    const element_state<T>& e2, const detail::type_identity_t<T>& E0,
+                                    const detail::type_identity_t<T>& nu,
+                                    const detail::type_identity_t<T>& radius,
+                                    const detail::type_identity_t<T>& A_voronoi,
+                                    const damage_parameters<P>& params,
+                                    shear_stiffness_form form = shear_stiffness_form::euler_bernoulli) {
+  const std::string which = "(beam " + std::to_string(i) + "-" + std::to_string(j) + ") ";
+  damaging_beam<T> b;
+  try {
+    b.bond = make_beam_bond(i, j, e1, e2, E0, nu, radius);
+    detail::require_positive("A_voronoi", A_voronoi);
+    b.A_voronoi = A_voronoi;
+    const beam_section<T> s{b.bond.props.L0, radius, E0, nu, A_voronoi};
+    const damage_parameters<T> d{T(params.G_f_I), T(params.eps_e_I), T(params.alpha)};
+    b.modes = make_pseudo_mode_constants(s, d, form);
+    detail::require_representable(kernel_constants(b));
+  } catch (const parameter_error& e) {
+    throw parameter_error(e.name(), e.value(), e.admissible(),
+                          which + (e.why().empty() ? "is outside its admissible range" : e.why()));
+  }
+  return b;
 }
 
 /// The kernel's state of a beam.
@@ -301,8 +330,13 @@ DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T
     if constexpr (Model::mode_II)
       delta_sb = curvilinear_excess<typename Model::curvilinear_rule>(k.L, k.slopes);
     if constexpr (Model::torsion) theta_t = k.theta_t;
-    const T shear_force = abs(f0.F_y) + abs(f0.F_z);
-    const T bending_force = T(0.5) * (abs(f0.M_y1) + abs(f0.M_y2) + abs(f0.M_z1) + abs(f0.M_z2)) * k.inv_L;
+    // Eq 10's weights from the magnitudes of the transverse force and of each
+    // end's bending moment (Euclidean norms, not the printed |F_y| + |F_z|:
+    // a circular section has no preferred transverse axes, and the response
+    // must not depend on the pair set-up picked; docs/model.md section 4).
+    const T shear_force = euclidean_norm(f0.F_y, f0.F_z);
+    const T bending_force =
+        T(0.5) * (euclidean_norm(f0.M_y1, f0.M_z1) + euclidean_norm(f0.M_y2, f0.M_z2)) * k.inv_L;
     const pseudo_mode_constants<T> mc = mode_constants_of(c);
     r.openings = pseudo_modes(mc, k.elongation, delta_sb, theta_t, shear_force, bending_force);
     r.mixed = mixed_mode(mc, r.openings);
@@ -312,9 +346,15 @@ DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T
     damage_step<Model::damage_factor>(omd, broken, r.mixed, c.damage_factor);
     r.undamaged_energy = energy_split(stiff, k);
     const T transverse = r.undamaged_energy.bending + r.undamaged_energy.torsion;
+    // A step from non-finite element states leaves the whole state as it was:
+    // the law keeps 1 - D and the flag for a NaN opening (its comparisons are
+    // false), and the dissipation is added only where D grew, so that 0 x NaN
+    // never reaches it.  (A test of the energy's finiteness instead stopped the
+    // loop's vectorisation.)
     const T dD = omd_before - omd;
-    s.dissipated_I += dD * r.undamaged_energy.axial;
-    s.dissipated_II += dD * transverse;
+    const bool grew = dD > T(0);
+    s.dissipated_I += select(grew, T(dD * r.undamaged_energy.axial), T(0));
+    s.dissipated_II += select(grew, T(dD * transverse), T(0));
     s.one_minus_D = omd;
     s.broken = select(broken, T(1), T(0));
     out.s_N = omd;

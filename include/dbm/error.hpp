@@ -49,11 +49,14 @@ public:
   parameter_error(std::string name, double value, std::string admissible,
                   const std::string& why = {})
       : std::invalid_argument(make_message(name, value, admissible, why)),
-        name_(std::move(name)), value_(value), admissible_(std::move(admissible)) {}
+        name_(std::move(name)), value_(value), admissible_(std::move(admissible)), why_(why) {}
 
   const std::string& name() const noexcept { return name_; }
   double value() const noexcept { return value_; }
   const std::string& admissible() const noexcept { return admissible_; }
+  /// What the message says after the value (empty: "is outside its admissible range"),
+  /// so that a caller can add context and rethrow without repeating the message.
+  const std::string& why() const noexcept { return why_; }
 
 private:
   static std::string make_message(const std::string& name, double value,
@@ -69,6 +72,7 @@ private:
   std::string name_;
   double value_;
   std::string admissible_;
+  std::string why_;
 };
 
 /// Thrown for a file that cannot be written or read back: I/O failures, a
@@ -96,6 +100,16 @@ private:
 
 namespace detail {
 
+/// C++20's std::type_identity: keeps scalar arguments out of template argument
+/// deduction, so that make_beam_bond(..., 30e9, 0.2, r) works for T = float
+/// and for dual numbers.
+template <class T>
+struct type_identity {
+  using type = T;
+};
+template <class T>
+using type_identity_t = typename type_identity<T>::type;
+
 /// The plain value of a scalar: arithmetic types, or types with .value()
 /// (Eigen's AutoDiffScalar), so that set-up checks work for dual numbers too.
 template <class T>
@@ -109,6 +123,18 @@ template <class T>
 constexpr double scalar_epsilon() {
   if constexpr (std::is_arithmetic_v<T>) return static_cast<double>(std::numeric_limits<T>::epsilon());
   else return std::numeric_limits<double>::epsilon();
+}
+
+/// Smallest normal and largest finite value of T (double's for non-arithmetic scalars).
+template <class T>
+constexpr double scalar_min_normal() {
+  if constexpr (std::is_arithmetic_v<T>) return static_cast<double>(std::numeric_limits<T>::min());
+  else return std::numeric_limits<double>::min();
+}
+template <class T>
+constexpr double scalar_max() {
+  if constexpr (std::is_arithmetic_v<T>) return static_cast<double>(std::numeric_limits<T>::max());
+  else return std::numeric_limits<double>::max();
 }
 
 inline std::string format_number(double v) {
@@ -129,6 +155,19 @@ template <class T>
 void require_non_negative(const char* name, const T& value) {
   const double v = to_double(value);
   if (!(v >= 0.0) || !std::isfinite(v)) throw parameter_error(name, v, "finite and >= 0");
+}
+
+/// A derived set-up quantity T must hold: finite, and normal and > 0 if positive
+/// (a subnormal stiffness has lost its digits; an overflow is inf).
+template <class T>
+void require_representable(const std::string& name, const T& value, bool positive = true) {
+  const double v = to_double(value);
+  const bool ok = std::isfinite(v) && std::abs(v) <= scalar_max<T>() && (!positive || v >= scalar_min_normal<T>());
+  if (!ok)
+    throw parameter_error(name, v,
+                          positive ? "finite, > 0 and normal in the beam's scalar type"
+                                   : "finite in the beam's scalar type",
+                          "is not representable in the beam's scalar type");
 }
 
 /// Open interval (lo, hi).

@@ -27,9 +27,13 @@ struct damage_parameters {
   T alpha;    ///< mode II* / mode I* ratio of limits and energies (eq 9), dimensionless
 };
 
-/// Validated damage parameters: all three finite and > 0.
+/// Validated damage parameters: all three finite and > 0.  T is G_f_I's type
+/// (or given: make_damage_parameters<float>(60.0, 1e-4, 5.0)); the other two
+/// may be of any arithmetic type and are converted to it.
 template <class T>
-damage_parameters<T> make_damage_parameters(const T& G_f_I, const T& eps_e_I, const T& alpha) {
+damage_parameters<T> make_damage_parameters(const T& G_f_I, const detail::type_identity_t<T>& eps_e_I,
+                                            const detail::type_identity_t<T>& alpha) {
+  static_assert(!std::is_integral_v<T>, "make_damage_parameters: a floating-point G_f_I (60.0, not 60)");
   detail::require_positive("G_f_I", G_f_I);
   detail::require_positive("eps_e_I", eps_e_I);
   detail::require_positive("alpha", alpha);
@@ -197,9 +201,10 @@ struct pseudo_mode_openings {
 /// Pseudo modes of eq 8-10 from the beam's kinematics and its undamaged forces.
 ///
 /// elongation = L - L0 (signed); delta_sb from curvilinear_excess(); theta_t the
-/// torsion angle; shear_force = |F_y| + |F_z|; bending_force = (|M_y| + |M_z|) / L
-/// with each moment the mean of the two ends' magnitudes (both >= 0; damage scales
-/// them alike, so the undamaged values give the same weights).
+/// torsion angle; shear_force the magnitude of the transverse force and
+/// bending_force that of the bending moment (mean of the two ends) over L, both
+/// >= 0 (the kernel uses Euclidean norms: docs/model.md section 4; damage
+/// scales them alike, so the undamaged values give the same weights).
 /// Guards (docs/model.md section 4): shear_force + bending_force = 0 splits delta_sb's share
 /// evenly between K_shear and K_bending; opening_II = 0 gives K_II = K_bending.
 template <class T>

@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <type_traits>
 
 namespace dbm {
@@ -40,6 +41,8 @@ struct float_bits<double> {
   static constexpr integer bias = 1023;
   static constexpr double round_shift = 6755399441055744.0;  // 1.5 * 2^52
   static constexpr double exp_min = -708.0, exp_max = 709.0;  // 2^n stays normal
+  // euclidean_norm: squares safe for |a| + |b| in [2^-500, 2^500]; scaled by 2^-+600 outside.
+  static constexpr double norm_big = 0x1p500, norm_small = 0x1p-500, norm_down = 0x1p-600, norm_up = 0x1p600;
 };
 template <>
 struct float_bits<float> {
@@ -48,6 +51,7 @@ struct float_bits<float> {
   static constexpr integer bias = 127;
   static constexpr float round_shift = 12582912.0f;  // 1.5 * 2^23
   static constexpr float exp_min = -87.0f, exp_max = 88.0f;
+  static constexpr float norm_big = 0x1p60f, norm_small = 0x1p-60f, norm_down = 0x1p-70f, norm_up = 0x1p70f;
 };
 
 template <class To, class From>
@@ -213,6 +217,35 @@ DBM_INLINE bool sign_bit(const T& x) {
     return bit_cast_value<typename float_bits<T>::integer>(x) < 0;
   } else {
     return sign_bit(x.value());
+  }
+}
+
+/// The largest finite value of T (of double for non-arithmetic scalars):
+/// abs(x) <= largest_finite<T>() is false for NaN and infinities, and vectorises.
+template <class T>
+DBM_INLINE T largest_finite() {
+  if constexpr (std::is_floating_point_v<T>) return std::numeric_limits<T>::max();
+  else return T(std::numeric_limits<double>::max());
+}
+
+/// sqrt(a^2 + b^2) without overflow or underflow of the squares: the pair is
+/// scaled by a power of two where |a| + |b| leaves [2^-60, 2^60] (float) or
+/// [2^-500, 2^500] (double), which is exact, so the result has the bits of the
+/// plain formula wherever that one does not overflow.  One square root.
+template <class T>
+DBM_INLINE T euclidean_norm(const T& a, const T& b) {
+  using std::abs;
+  if constexpr (std::is_floating_point_v<T>) {
+    using B = float_bits<T>;
+    const T big = B::norm_big, small = B::norm_small, down = B::norm_down, up = B::norm_up;
+    const T l1 = abs(a) + abs(b);
+    const T k = select(l1 > big, down, select(l1 < small, up, T(1)));
+    const T k_inv = select(l1 > big, up, select(l1 < small, down, T(1)));
+    const T as = a * k, bs = b * k;
+    return kernel_sqrt(T(as * as + bs * bs)) * k_inv;
+  } else {
+    using std::sqrt;
+    return sqrt(a * a + b * b);
   }
 }
 
