@@ -64,6 +64,9 @@ if(DBM_INSTALL)
     install(EXPORT dbmSpecimenTargets NAMESPACE dbm:: DESTINATION ${DBM_CMAKE_DIR})
     install(FILES cmake/FindVoro++.cmake DESTINATION ${DBM_CMAKE_DIR})
   endif()
+  # pkg-config for hosts without CMake (header-only: arch independent, share/pkgconfig).
+  configure_file(cmake/dbm.pc.in ${CMAKE_CURRENT_BINARY_DIR}/dbm.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/dbm.pc DESTINATION ${CMAKE_INSTALL_DATADIR}/pkgconfig)
   configure_package_config_file(cmake/dbmConfig.cmake.in
     ${CMAKE_CURRENT_BINARY_DIR}/dbmConfig.cmake INSTALL_DESTINATION ${DBM_CMAKE_DIR})
   write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/dbmConfigVersion.cmake

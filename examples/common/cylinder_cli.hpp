@@ -39,6 +39,10 @@ inline void add_lattice_options(CLI::App& app, lattice_cli_options& l) {
       ->capture_default_str();
 }
 
+// build_cylinder(o) of the harness beside the overload below (a using-directive
+// would be hidden by it).
+using verify::build_cylinder;
+
 /// The specimen of a test (build_cylinder) with the lattice options.
 inline lattice::specimen build_cylinder(const cylinder_test_options& o, const lattice_cli_options& l) {
   lattice::specimen_options so;

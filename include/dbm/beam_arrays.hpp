@@ -178,25 +178,49 @@ struct kinematics_block {
 
 }  // namespace detail
 
+/// The order of a host's quaternion coefficients.
+enum class quaternion_order {
+  xyzw,  ///< x, y, z, w: Eigen's coefficient order
+  wxyz   ///< w, x, y, z: LAMMPS and most DEM codes
+};
+
+/// Where update_beams reads the element states, in the host's own arrays:
+/// element e's position at position[position_stride e + 0, 1, 2] and its unit
+/// quaternion at orientation[orientation_stride e + 0 .. 3], in `order`.  P may
+/// be wider than the beams' scalar T (double positions, float beams): the chord
+/// x2 - x1 is then formed in P and rounded to T once, so that float beams keep
+/// the elongation's digits wherever the elements are (a float position 10 m
+/// from the origin is rounded to 1e-6 m, above the elastic-limit elongation of
+/// a millimetre beam).
+template <class P>
+struct element_arrays {
+  const P* position;
+  const P* orientation;
+  int position_stride = 3;
+  int orientation_stride = 4;
+  quaternion_order order = quaternion_order::xyzw;
+};
+
 /// The per-beam update of paper 2.5 (beam_step) for beams [begin, end) of b:
-/// loads into out (sized for b), damage state of b advanced.  position: x, y, z
-/// of each element (3 values per element); orientation: x, y, z, w of each
-/// element's unit quaternion (Eigen's coefficient order, 4 values per element).
-/// Loop: fused_loop or staged_loop<B> (default_loop), the same bits.
-/// Preconditions as update_beam(): unit quaternions, distinct positions; out
-/// sized for b (checked in debug builds).
-template <class Model = model<>, class Loop = default_loop, class T>
-void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T* position_in,
-                  const T* orientation_in, beam_load_arrays<T>& out) {
+/// loads into out (sized for b), damage state of b advanced, element states
+/// read from e (element_arrays).  Loop: fused_loop or staged_loop<B>
+/// (default_loop), the same bits.  Preconditions as update_beam(): unit
+/// quaternions, distinct positions; out sized for b (checked in debug builds).
+template <class Model = model<>, class Loop = default_loop, class T, class P>
+void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const element_arrays<P>& e,
+                  beam_load_arrays<T>& out) {
   DBM_ASSERT(end <= b.size() && begin <= end && out.size() >= b.size());
+  static_assert(sizeof(P) >= sizeof(T), "update_beams: element states narrower than the beams' scalar");
   // Every array through a restrict pointer of its own: no store can alias a
   // load, which the vectoriser must know.
 #define DBM_DETAIL_POINTER(name) T* __restrict p_##name = b.name.data();
   DBM_BEAM_CONSTANT_FIELDS(DBM_DETAIL_POINTER)
   DBM_BEAM_STATE_FIELDS(DBM_DETAIL_POINTER)
 #undef DBM_DETAIL_POINTER
-  const T* __restrict position = position_in;
-  const T* __restrict orientation = orientation_in;
+  const P* __restrict position = e.position;
+  const P* __restrict orientation = e.orientation;
+  const int ps = e.position_stride, os = e.orientation_stride;
+  const int qx = e.order == quaternion_order::xyzw ? 0 : 1, qw = e.order == quaternion_order::xyzw ? 3 : 0;
   const int* __restrict bi = b.i.data();
   const int* __restrict bj = b.j.data();
   T *__restrict fx = out.fx.data(), *__restrict fy = out.fy.data(), *__restrict fz = out.fz.data();
@@ -223,12 +247,20 @@ void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T
 #define DBM_DETAIL_STORE_STATE(name) p_##name[k] = s.name;
   // The element states gathered by int index (base + 32-bit index: what a
   // gather instruction takes; pointer arithmetic on the index would not be one).
-#define DBM_DETAIL_GATHER_ELEMENTS(k)                                                               \
-  const int p1 = 3 * bi[k], p2 = 3 * bj[k], o1 = 4 * bi[k], o2 = 4 * bj[k];                        \
-  const T x1[3] = {position[p1], position[p1 + 1], position[p1 + 2]};                              \
-  const T x2[3] = {position[p2], position[p2 + 1], position[p2 + 2]};                              \
-  const T q1[4] = {orientation[o1], orientation[o1 + 1], orientation[o1 + 2], orientation[o1 + 3]}; \
-  const T q2[4] = {orientation[o2], orientation[o2 + 1], orientation[o2 + 2], orientation[o2 + 3]}
+  // With wider element states (P) the chord is formed in P: x1 = 0, x2 = x2 - x1.
+#define DBM_DETAIL_GATHER_ELEMENTS(k)                                                                  \
+  const int p1 = ps * bi[k], p2 = ps * bj[k], o1 = os * bi[k] + qx, o2 = os * bj[k] + qx;              \
+  const int w1 = os * bi[k] + qw, w2 = os * bj[k] + qw;                                                \
+  T x1[3], x2[3];                                                                                      \
+  DBM_UNROLL for (int c_ = 0; c_ < 3; ++c_) {                                                          \
+    if constexpr (std::is_same_v<P, T>) {                                                              \
+      x1[c_] = position[p1 + c_], x2[c_] = position[p2 + c_];                                          \
+    } else {                                                                                           \
+      x1[c_] = T(0), x2[c_] = T(position[p2 + c_] - position[p1 + c_]);                                \
+    }                                                                                                  \
+  }                                                                                                    \
+  const T q1[4] = {T(orientation[o1]), T(orientation[o1 + 1]), T(orientation[o1 + 2]), T(orientation[w1])}; \
+  const T q2[4] = {T(orientation[o2]), T(orientation[o2 + 1]), T(orientation[o2 + 2]), T(orientation[w2])}
 #define DBM_DETAIL_STORE_LOADS(k, r)                                            \
   fx[k] = r.force_1[0], fy[k] = r.force_1[1], fz[k] = r.force_1[2];             \
   m1x[k] = r.moment_1[0], m1y[k] = r.moment_1[1], m1z[k] = r.moment_1[2];       \
@@ -292,6 +324,15 @@ void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T
 #undef DBM_DETAIL_LOAD_CONSTANT
 #undef DBM_DETAIL_LOAD_CONSTANTS
 #undef DBM_DETAIL_INDEPENDENT
+}
+
+/// update_beams over packed arrays: position x, y, z of each element (3 values
+/// per element), orientation x, y, z, w of each element's unit quaternion
+/// (Eigen's coefficient order, 4 values per element).
+template <class Model = model<>, class Loop = default_loop, class T>
+void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T* position,
+                  const T* orientation, beam_load_arrays<T>& out) {
+  update_beams<Model, Loop>(b, begin, end, element_arrays<T>{position, orientation}, out);
 }
 
 }  // namespace dbm

@@ -57,7 +57,12 @@ inline constexpr unsigned damage_factor = 1u << 6;
 /// L = L0.  Not part of `all`: an extension, for scenes where the switch pumps
 /// energy (docs/model.md section 7).
 inline constexpr unsigned smooth_closure = 1u << 7;
-inline constexpr unsigned known = all | damping | planar | damage_factor | smooth_closure;
+/// For a host with a contact model of its own: a broken beam gives no load at
+/// all (without it a broken, compressed pair is a frictionless contact over its
+/// Voronoi face, which the host's contacts would count a second time).  A
+/// damaged beam keeps its closure.  Not part of `all`.
+inline constexpr unsigned host_contact = 1u << 8;
+inline constexpr unsigned known = all | damping | planar | damage_factor | smooth_closure | host_contact;
 }  // namespace effect
 
 /// Compile-time model: which effects, and which curvilinear rule.  Mode II*,
@@ -75,6 +80,7 @@ struct model {
   static constexpr bool closure = damage && (Effects & effect::closure) != 0;
   static constexpr bool damage_factor = damage && (Effects & effect::damage_factor) != 0;
   static constexpr bool smooth_closure = closure && (Effects & effect::smooth_closure) != 0;
+  static constexpr bool host_contact = closure && (Effects & effect::host_contact) != 0;
   /// Closing depth of the transverse restore, in units of delta_e,I (0: the switch).
   static constexpr double closure_depth = smooth_closure ? closure_depth_factor : 0.0;
   static constexpr bool damping = (Effects & effect::damping) != 0;
@@ -291,11 +297,14 @@ DBM_INLINE closure_terms<T> closure_of(const beam_constants<T>& c, const T& one_
                                        const beam_kinematics<T>& k, const T& transverse_energy) {
   if constexpr (Model::closure) {
     const T D = T(1) - one_minus_D;
+    // effect::host_contact: no Voronoi-face contact for a broken pair (its
+    // transverse restore is 0 already), so neither force nor energy.
+    const T K0 = Model::host_contact ? select(broken, T(0), c.K_closure) : c.K_closure;
     if constexpr (Model::smooth_closure) {
       const T inv_dc = T(1) / (T(closure_depth_factor) * c.delta_e_I);
-      return closure_step<true>(D, broken, c.K_closure, k.elongation, transverse_energy, inv_dc);
+      return closure_step<true>(D, broken, K0, k.elongation, transverse_energy, inv_dc);
     } else {
-      return closure_step<false>(D, broken, c.K_closure, k.elongation, transverse_energy, T(0));
+      return closure_step<false>(D, broken, K0, k.elongation, transverse_energy, T(0));
     }
   } else {
     return closure_terms<T>{T(0), T(0), T(0)};

@@ -14,3 +14,4 @@
 #include <dbm/beam_kernel.hpp>
 #include <dbm/beam_update.hpp>
 #include <dbm/beam_arrays.hpp>
+#include <dbm/beam_loads.hpp>

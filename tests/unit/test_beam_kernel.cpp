@@ -133,6 +133,7 @@ void compare_all_bits() {
   compare_bits<T, dbm::model<fx::all | fx::damage_factor>>(h, &broken);
   compare_bits<T, dbm::model<fx::all | fx::smooth_closure>>(h, &broken);
   compare_bits<T, dbm::model<fx::all | fx::smooth_closure | fx::damage_factor>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all | fx::host_contact>>(h, &broken);
   // The staged loop (one loop per stage over blocks; 7 leaves a partial block).
   compare_bits<T, dbm::model<fx::none>, dbm::staged_loop<128>>(h, &broken);
   compare_bits<T, dbm::model<>, dbm::staged_loop<128>>(h, &broken);

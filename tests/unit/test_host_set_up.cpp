@@ -7,7 +7,8 @@
 //  - geometry the scalar type cannot hold is refused at set-up, naming the
 //    quantity;
 //  - float beams can be set up from double arguments;
-//  - a refused beam's message says its prefix and its admissible range once.
+//  - a refused beam's message says its prefix and its admissible range once;
+//  - with effect::host_contact a broken beam gives no load (the host's contacts act).
 // Each through update_beam and update_beams, float and double.
 #include <dbm/beam_arrays.hpp>
 #include <dbm/beam_update.hpp>
@@ -251,4 +252,37 @@ TEST_CASE("a refused beam's message names its beam and says its prefix and admis
     CHECK(count(m, "(beam 3-7)") == 1);
     CHECK(m.find("snap back") != std::string::npos);
   }
+}
+
+TEST_CASE_TEMPLATE("effect::host_contact: a broken, compressed pair gives no load; damaged ones keep their closure", T,
+                   float, double) {
+  using with_contact = dbm::model<>;
+  using host = dbm::model<dbm::effect::all | dbm::effect::host_contact>;
+  const V<T> x1(0, 0, 0), x2(T(3.6e-3), 0, 0);
+  auto b = make_beam<T>(at<T>(x1), at<T>(x2));
+  const T de = b.modes.delta_e_I;
+  // Damaged, then compressed: both models close alike.
+  dbm::update_beam<with_contact>(b, at<T>(x1), at<T>(V<T>(x2.x() + T(2) * de, 0, 0)));
+  REQUIRE(b.damage.one_minus_D < T(1));
+  REQUIRE(!b.damage.broken);
+  const auto pressed = at<T>(V<T>(x2.x() - T(5) * de, 0, 0));
+  auto b1 = b, b2 = b;
+  const auto r1 = dbm::update_beam<with_contact>(b1, at<T>(x1), pressed);
+  const auto r2 = dbm::update_beam<host>(b2, at<T>(x1), pressed);
+  CHECK(r1.loads.force_1.x() == r2.loads.force_1.x());
+  CHECK(dbm::stored_energy<with_contact>(b1, at<T>(x1), pressed) == dbm::stored_energy<host>(b2, at<T>(x1), pressed));
+  // Broken, then compressed: the paper's contact pushes, the host's model gives nothing.
+  dbm::update_beam<with_contact>(b, at<T>(x1), at<T>(V<T>(x2.x() + T(1000) * de, 0, 0)));
+  REQUIRE(b.damage.broken);
+  b1 = b, b2 = b;
+  const auto q1 = dbm::update_beam<with_contact>(b1, at<T>(x1), pressed);
+  const auto q2 = dbm::update_beam<host>(b2, at<T>(x1), pressed);
+  CHECK(q1.loads.force_1.x() < T(0));  // pushes element 1 away from element 2
+  CHECK(q2.loads.force_1.isZero(0));
+  CHECK(q2.loads.moment_1.isZero(0));
+  CHECK(dbm::stored_energy<host>(b2, at<T>(x1), pressed) == T(0));
+  // The batched loop agrees.
+  batched_one<T, host> batch(b);
+  batch.step(at<T>(x1), pressed);
+  CHECK(batch.out.fx[0] == T(0));
 }

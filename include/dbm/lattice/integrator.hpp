@@ -24,6 +24,7 @@
 #pragma once
 
 #include <dbm/beam_arrays.hpp>
+#include <dbm/beam_loads.hpp>
 #include <dbm/beam_update.hpp>
 #include <dbm/error.hpp>
 #include <dbm/lattice/checkpoint.hpp>
@@ -177,16 +178,9 @@ public:
                               "has no beam (a free element would fly away)");
     // Per element, its beam ends in increasing beam order: the fixed order of
     // the gather (determinism does not depend on the thread count).
-    end_offset_.assign(n + 1, 0);
-    for (int i = 0; i < n; ++i) end_offset_[i + 1] = end_offset_[i] + degree[i];
-    ends_.resize(end_offset_[n]);
-    std::vector<int> fill(end_offset_.begin(), end_offset_.end() - 1);
-    for (int b = 0; b < beam_count(); ++b) {
-      ends_[fill[beams_[b].bond.i]++] = 2 * b;
-      ends_[fill[beams_[b].bond.j]++] = 2 * b + 1;
-    }
     arrays_.reserve(beams_.size());
     for (const auto& b : beams_) arrays_.push_back(b);
+    ends_ = make_element_ends(arrays_, n);
     out_.resize(beams_.size());
     dt_crit_ = T(critical_time_step(beams_, mass_, inertia_, m.E0, m.nu, Model::closure));
     dt_ = T(dt_ratio) * dt_crit_;
@@ -583,28 +577,11 @@ public:
   /// non-finite sum stops the run (numerical_error).
   void gather_phase() {
     const int n = element_count();
-    const T* __restrict fx = out_.fx.data();
-    const T* __restrict fy = out_.fy.data();
-    const T* __restrict fz = out_.fz.data();
-    const T* __restrict m1x = out_.m1x.data();
-    const T* __restrict m1y = out_.m1y.data();
-    const T* __restrict m1z = out_.m1z.data();
-    const T* __restrict m2x = out_.m2x.data();
-    const T* __restrict m2y = out_.m2y.data();
-    const T* __restrict m2z = out_.m2z.data();
     bool finite = true;
 #pragma omp parallel for schedule(static) reduction(&& : finite) if (n >= parallel_threshold_)
     for (int i = 0; i < n; ++i) {
-      T F[3] = {0, 0, 0}, M[3] = {0, 0, 0};
-      for (int k = end_offset_[i]; k < end_offset_[i + 1]; ++k) {
-        const int b = ends_[k] >> 1;
-        const bool second = (ends_[k] & 1) != 0;
-        const T s = second ? T(-1) : T(1);  // the force on element 2 is minus that on 1
-        F[0] += s * fx[b], F[1] += s * fy[b], F[2] += s * fz[b];
-        M[0] += second ? m2x[b] : m1x[b];
-        M[1] += second ? m2y[b] : m1y[b];
-        M[2] += second ? m2z[b] : m1z[b];
-      }
+      T F[3], M[3];
+      element_loads(ends_, i, out_, F, M);
       force_[i] = vec3<T>(F[0], F[1], F[2]);
       torque_[i] = vec3<T>(M[0], M[1], M[2]);
       // A NaN anywhere upstream (positions, orientations, a beam) reaches the
@@ -653,8 +630,8 @@ private:
     int e = 0;
     while (e < element_count() && force_[e].allFinite() && torque_[e].allFinite()) ++e;
     int beam = -1;
-    for (int k = end_offset_[e]; k < end_offset_[e + 1] && beam < 0; ++k) {
-      const int b = ends_[k] >> 1;
+    for (int k = ends_.offset[e]; k < ends_.offset[e + 1] && beam < 0; ++k) {
+      const int b = ends_.ends[k] >> 1;
       const vec3<T> f(out_.fx[b], out_.fy[b], out_.fz[b]), m1(out_.m1x[b], out_.m1y[b], out_.m1z[b]),
           m2(out_.m2x[b], out_.m2y[b], out_.m2z[b]);
       if (!(f.allFinite() && m1.allFinite() && m2.allFinite())) beam = b;
@@ -701,7 +678,7 @@ private:
   beam_arrays<T> arrays_;
   mutable bool beams_stale_ = false;
   beam_load_arrays<T> out_;
-  std::vector<int> end_offset_, ends_;
+  element_ends ends_;  ///< per element, its beam ends in a fixed order (the gather's)
   std::vector<group> groups_;
   std::vector<prescribed_dof> prescribed_;
   std::vector<unsigned char> fixed_mask_;  ///< per element, bit d: degree of freedom d imposed

@@ -20,3 +20,7 @@ if(NOT TARGET dbm::dbm)
 endif()
 add_executable(consumer ${EXAMPLE_SOURCE})
 target_link_libraries(consumer PRIVATE dbm::dbm)
+# A second host: its own element layout (w-first quaternions in records),
+# float beams on double positions, the batched loop and its gather.
+add_executable(batched_host ${CMAKE_CURRENT_SOURCE_DIR}/batched_host.cpp)
+target_link_libraries(batched_host PRIVATE dbm::dbm)
