@@ -3,9 +3,10 @@
 //
 // The linear stiffness of every beam is the finite-difference derivative of the
 // same per-beam kernel the dynamic runs use (update_beam with the elastic
-// model), assembled into a sparse matrix and solved with Eigen's sparse LDL^T:
-// the macro modulus and Poisson ratio of a lattice come from one linear solve
-// instead of a long quasi-static dynamic run.
+// model), assembled into a sparse matrix and solved with Eigen's conjugate
+// gradient (incomplete-Cholesky preconditioner): the macro modulus and Poisson
+// ratio of a lattice come from one linear solve instead of a long quasi-static
+// dynamic run.
 //
 // Macro tension test (along z): elements within one minimum distance of the
 // bottom face have u_z = 0, those near the top face u_z = delta; two bottom
