@@ -34,6 +34,12 @@ if(TARGET dbm_fast)
   target_link_libraries(lammps_tension PRIVATE dbm_fast)
 endif()
 target_compile_options(lammps_tension PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wno-unknown-pragmas>)
+# A beam cut by the decomposition is evaluated on both ranks, at different
+# places of each rank's batch: a vector lane on one, the scalar remainder of the
+# loop on the other.  With floating-point contraction (FMA) those two may round
+# differently and the ranks' damage then drifts apart; without it every place
+# gives the same bits (as the test suite checks, tests/CMakeLists.txt).
+target_compile_options(lammps_tension PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 
 if(DBM_BUILD_TESTS)
   # A small cylinder at a fast loading speed, to complete failure: seconds per

@@ -201,14 +201,13 @@ struct element_arrays {
   quaternion_order order = quaternion_order::xyzw;
 };
 
-/// The per-beam update of paper 2.5 (beam_step) for beams [begin, end) of b:
-/// loads into out (sized for b), damage state of b advanced, element states
-/// read from e (element_arrays).  Loop: fused_loop or staged_loop<B>
-/// (default_loop), the same bits.  Preconditions as update_beam(): unit
-/// quaternions, distinct positions; out sized for b (checked in debug builds).
-template <class Model = model<>, class Loop = default_loop, class T, class P>
-void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const element_arrays<P>& e,
-                  beam_load_arrays<T>& out) {
+namespace detail {
+/// update_beams' body; Packed: the layout of the packed overload as constants
+/// (3 and 4 scalars per element, x, y, z, w), which the gathers then fold in:
+/// runtime strides cost the AVX2 loop about 10% (docs/performance.md).
+template <class Model, class Loop, bool Packed, class T, class P>
+void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, const element_arrays<P>& e,
+                       beam_load_arrays<T>& out) {
   DBM_ASSERT(end <= b.size() && begin <= end && out.size() >= b.size());
   static_assert(sizeof(P) >= sizeof(T), "update_beams: element states narrower than the beams' scalar");
   // Every array through a restrict pointer of its own: no store can alias a
@@ -219,8 +218,9 @@ void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const e
 #undef DBM_DETAIL_POINTER
   const P* __restrict position = e.position;
   const P* __restrict orientation = e.orientation;
-  const int ps = e.position_stride, os = e.orientation_stride;
-  const int qx = e.order == quaternion_order::xyzw ? 0 : 1, qw = e.order == quaternion_order::xyzw ? 3 : 0;
+  const int ps = Packed ? 3 : e.position_stride, os = Packed ? 4 : e.orientation_stride;
+  const bool xyzw = Packed || e.order == quaternion_order::xyzw;
+  const int qx = xyzw ? 0 : 1, qw = xyzw ? 3 : 0;
   const int* __restrict bi = b.i.data();
   const int* __restrict bj = b.j.data();
   T *__restrict fx = out.fx.data(), *__restrict fy = out.fy.data(), *__restrict fz = out.fz.data();
@@ -325,6 +325,18 @@ void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const e
 #undef DBM_DETAIL_LOAD_CONSTANTS
 #undef DBM_DETAIL_INDEPENDENT
 }
+}  // namespace detail
+
+/// The per-beam update of paper 2.5 (beam_step) for beams [begin, end) of b:
+/// loads into out (sized for b), damage state of b advanced, element states
+/// read from e (element_arrays).  Loop: fused_loop or staged_loop<B>
+/// (default_loop), the same bits.  Preconditions as update_beam(): unit
+/// quaternions, distinct positions; out sized for b (checked in debug builds).
+template <class Model = model<>, class Loop = default_loop, class T, class P>
+void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const element_arrays<P>& e,
+                  beam_load_arrays<T>& out) {
+  detail::update_beams_over<Model, Loop, false>(b, begin, end, e, out);
+}
 
 /// update_beams over packed arrays: position x, y, z of each element (3 values
 /// per element), orientation x, y, z, w of each element's unit quaternion
@@ -332,7 +344,7 @@ void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const e
 template <class Model = model<>, class Loop = default_loop, class T>
 void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T* position,
                   const T* orientation, beam_load_arrays<T>& out) {
-  update_beams<Model, Loop>(b, begin, end, element_arrays<T>{position, orientation}, out);
+  detail::update_beams_over<Model, Loop, true>(b, begin, end, element_arrays<T>{position, orientation}, out);
 }
 
 }  // namespace dbm

@@ -343,9 +343,17 @@ DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T
     // end's bending moment (Euclidean norms, not the printed |F_y| + |F_z|:
     // a circular section has no preferred transverse axes, and the response
     // must not depend on the pair set-up picked; docs/model.md section 4).
-    const T shear_force = euclidean_norm(f0.F_y, f0.F_z);
+    // Only their ratio enters eq 10, so both are scaled by one power of two
+    // (from the exponent of their sum of components): no square overflows.
+    const T l1 = abs(f0.F_y) + abs(f0.F_z) +
+                 (abs(f0.M_y1) + abs(f0.M_z1) + abs(f0.M_y2) + abs(f0.M_z2)) * k.inv_L;
+    const T sc = inverse_exponent_scale(l1);
+    const T fy = f0.F_y * sc, fz = f0.F_z * sc;
+    const T my1 = f0.M_y1 * k.inv_L * sc, mz1 = f0.M_z1 * k.inv_L * sc;
+    const T my2 = f0.M_y2 * k.inv_L * sc, mz2 = f0.M_z2 * k.inv_L * sc;
+    const T shear_force = kernel_sqrt(T(fy * fy + fz * fz));
     const T bending_force =
-        T(0.5) * (euclidean_norm(f0.M_y1, f0.M_z1) + euclidean_norm(f0.M_y2, f0.M_z2)) * k.inv_L;
+        T(0.5) * (kernel_sqrt(T(my1 * my1 + mz1 * mz1)) + kernel_sqrt(T(my2 * my2 + mz2 * mz2)));
     const pseudo_mode_constants<T> mc = mode_constants_of(c);
     r.openings = pseudo_modes(mc, k.elongation, delta_sb, theta_t, shear_force, bending_force);
     r.mixed = mixed_mode(mc, r.openings);

@@ -41,8 +41,6 @@ struct float_bits<double> {
   static constexpr integer bias = 1023;
   static constexpr double round_shift = 6755399441055744.0;  // 1.5 * 2^52
   static constexpr double exp_min = -708.0, exp_max = 709.0;  // 2^n stays normal
-  // euclidean_norm: squares safe for |a| + |b| in [2^-500, 2^500]; scaled by 2^-+600 outside.
-  static constexpr double norm_big = 0x1p500, norm_small = 0x1p-500, norm_down = 0x1p-600, norm_up = 0x1p600;
 };
 template <>
 struct float_bits<float> {
@@ -51,7 +49,6 @@ struct float_bits<float> {
   static constexpr integer bias = 127;
   static constexpr float round_shift = 12582912.0f;  // 1.5 * 2^23
   static constexpr float exp_min = -87.0f, exp_max = 88.0f;
-  static constexpr float norm_big = 0x1p60f, norm_small = 0x1p-60f, norm_down = 0x1p-70f, norm_up = 0x1p70f;
 };
 
 template <class To, class From>
@@ -228,24 +225,21 @@ DBM_INLINE T largest_finite() {
   else return T(std::numeric_limits<double>::max());
 }
 
-/// sqrt(a^2 + b^2) without overflow or underflow of the squares: the pair is
-/// scaled by a power of two where |a| + |b| leaves [2^-60, 2^60] (float) or
-/// [2^-500, 2^500] (double), which is exact, so the result has the bits of the
-/// plain formula wherever that one does not overflow.  One square root.
+/// A power of two k with k x <= 2 for x >= 0 finite (2^-E, E the binary
+/// exponent of x, from its exponent bits: no division, exact scaling); 1 for
+/// non-arithmetic scalars (AutoDiff).  Values scaled by it square without
+/// overflow.
 template <class T>
-DBM_INLINE T euclidean_norm(const T& a, const T& b) {
-  using std::abs;
+DBM_INLINE T inverse_exponent_scale(const T& x) {
   if constexpr (std::is_floating_point_v<T>) {
     using B = float_bits<T>;
-    const T big = B::norm_big, small = B::norm_small, down = B::norm_down, up = B::norm_up;
-    const T l1 = abs(a) + abs(b);
-    const T k = select(l1 > big, down, select(l1 < small, up, T(1)));
-    const T k_inv = select(l1 > big, up, select(l1 < small, down, T(1)));
-    const T as = a * k, bs = b * k;
-    return kernel_sqrt(T(as * as + bs * bs)) * k_inv;
+    using I = typename B::integer;
+    const I exponent_mask = I(2 * B::bias + 1) << B::mantissa;
+    const I e = bit_cast_value<I>(x) & exponent_mask;
+    return bit_cast_value<T>(I(I(I(2 * B::bias) << B::mantissa) - e));
   } else {
-    using std::sqrt;
-    return sqrt(a * a + b * b);
+    (void)x;
+    return T(1);
   }
 }
 
