@@ -38,7 +38,6 @@
 
 namespace dbm {
 
-
 /// Kinematic state of one element as the beam kernel sees it.
 /// `orientation` maps the element's body frame to the world frame; it must be a
 /// unit quaternion (integrators renormalise after each step).
@@ -140,9 +139,9 @@ void require_orientation(const char* name, const Eigen::Quaternion<T>& q) {
                           "is the norm of a quaternion that is no rotation");
 }
 /// |d| without overflow or underflow of the squares: scaled by the power of
-/// two of its largest component (exact, so the same bits as the kernel's
-/// chord, which is scaled by that of L0; both are the plain sum's bits
-/// wherever it is finite).
+/// two of its largest component, which is exact, so that wherever the plain
+/// sum of squares is finite this is its bits, the chord the kernel forms (the
+/// rest state then has zero elongation).
 template <class T>
 T chord_length(const Eigen::Matrix<T, 3, 1>& d) {
   using std::sqrt;

@@ -26,7 +26,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <limits>
 #include <type_traits>
 
 namespace dbm {
@@ -215,14 +214,6 @@ DBM_INLINE bool sign_bit(const T& x) {
   } else {
     return sign_bit(x.value());
   }
-}
-
-/// The largest finite value of T (of double for non-arithmetic scalars):
-/// abs(x) <= largest_finite<T>() is false for NaN and infinities, and vectorises.
-template <class T>
-DBM_INLINE T largest_finite() {
-  if constexpr (std::is_floating_point_v<T>) return std::numeric_limits<T>::max();
-  else return T(std::numeric_limits<double>::max());
 }
 
 /// A power of two k with k x <= 2 for x >= 0 finite (2^-E, E the binary

@@ -176,10 +176,10 @@ public:
       if (degree[i] == 0)
         throw parameter_error("element " + std::to_string(i) + " beams", 0.0, ">= 1",
                               "has no beam (a free element would fly away)");
-    // Per element, its beam ends in increasing beam order: the fixed order of
-    // the gather (determinism does not depend on the thread count).
     arrays_.reserve(beams_.size());
     for (const auto& b : beams_) arrays_.push_back(b);
+    // Per element, its beam ends in increasing beam order: the fixed order of
+    // the gather (determinism does not depend on the thread count).
     ends_ = make_element_ends(arrays_, n);
     out_.resize(beams_.size());
     dt_crit_ = T(critical_time_step(beams_, mass_, inertia_, m.E0, m.nu, Model::closure));
