@@ -50,7 +50,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_
   set(DBM_VECTORISE_CASES
     "none|double|dbm::fused_loop|1" "damage|double|dbm::fused_loop|1" "all|double|dbm::fused_loop|1"
     "all|float|dbm::fused_loop|1"
-    "all | dbm::effect::smooth_closure | dbm::effect::damage_factor|double|dbm::fused_loop|1"
+    "all | dbm::effect::damage_factor|double|dbm::fused_loop|1"
+    "all | dbm::effect::printed_closure | dbm::effect::smooth_closure|double|dbm::fused_loop|1"
     "none|double|dbm::staged_loop<128>|2" "all|double|dbm::staged_loop<128>|3"
     "all|float|dbm::staged_loop<128>|3")
   set(index 0)

@@ -107,7 +107,8 @@ struct beam_arrays {
   void set_state(std::size_t k, const damaging_beam<T>& b) { set_state(k, kernel_state(b)); }
 
   /// Bytes per beam of these arrays (memory; a step without
-  /// effect::damage_factor does not touch damage_factor, one T of them).
+  /// effect::damage_factor does not touch damage_factor, one T of them, nor
+  /// without the default closure its onset state).
   static constexpr std::size_t bytes_per_beam() {
     return 2 * sizeof(int) + (beam_constants<T>::count + beam_state<T>::count) * sizeof(T);
   }
@@ -161,7 +162,7 @@ struct kinematics_block {
 #define DBM_DETAIL_DECLARE(name, member) T name[B];
   DBM_DETAIL_KINEMATICS_FIELDS(DBM_DETAIL_DECLARE)
 #undef DBM_DETAIL_DECLARE
-  T s_N[B], s_t[B], N_add[B];
+  T s_N[B], s_t[B], N_add[B], w_c[B];
   DBM_INLINE void store(std::size_t i, const beam_kinematics<T>& k) {
 #define DBM_DETAIL_STORE(name, member) name[i] = k.member;
     DBM_DETAIL_KINEMATICS_FIELDS(DBM_DETAIL_STORE)
@@ -274,8 +275,13 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
       DBM_BEAM_STATE_FIELDS(DBM_DETAIL_LOAD_STATE)
       DBM_DETAIL_GATHER_ELEMENTS(k);
       const beam_step_result<T> r = beam_step<Model>(c, s, x1, q1, x2, q2);
+      // Only what the model writes is stored (a store of an unchanged value
+      // still costs its memory traffic).
       if constexpr (Model::damage) {
-        DBM_BEAM_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
+        DBM_BEAM_DAMAGE_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
+      }
+      if constexpr (Model::onset_closure) {
+        DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
       }
       DBM_DETAIL_STORE_LOADS(k, r);
     }
@@ -301,8 +307,11 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
           DBM_BEAM_STATE_FIELDS(DBM_DETAIL_LOAD_STATE)
           beam_step_result<T> r;
           const load_factors<T> g = detail::damage_stage<Model>(c, s, blk.load(i), r);
-          DBM_BEAM_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
-          blk.s_N[i] = g.s_N, blk.s_t[i] = g.s_t, blk.N_add[i] = g.N_add;
+          DBM_BEAM_DAMAGE_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
+          if constexpr (Model::onset_closure) {
+            DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
+          }
+          blk.s_N[i] = g.s_N, blk.s_t[i] = g.s_t, blk.N_add[i] = g.N_add, blk.w_c[i] = g.w_c;
         }
       }
       DBM_DETAIL_INDEPENDENT
@@ -310,9 +319,11 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
         const std::size_t k = first + i;
         DBM_DETAIL_LOAD_CONSTANTS(k);
         load_factors<T> g;
-        if constexpr (Model::damage) g = load_factors<T>{blk.s_N[i], blk.s_t[i], blk.N_add[i]};
+        if constexpr (Model::damage) g = load_factors<T>{blk.s_N[i], blk.s_t[i], blk.N_add[i], blk.w_c[i]};
+        beam_state<T> s;  // the onset state, read by the default closure only
+        DBM_BEAM_STATE_FIELDS(DBM_DETAIL_LOAD_STATE)
         beam_step_result<T> r;
-        detail::loads_stage(c, blk.load(i), g, r.force_1, r.moment_1, r.moment_2);
+        detail::loads_stage<Model>(c, s, blk.load(i), g, r.force_1, r.moment_1, r.moment_2);
         DBM_DETAIL_STORE_LOADS(k, r);
       }
     }

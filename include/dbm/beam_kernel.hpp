@@ -52,17 +52,22 @@ inline constexpr unsigned planar = 1u << 5;   ///< 2D scene: out-of-plane motion
 /// Per-beam corrective factor F_D in [0, 1] on the damage (paper section 4,
 /// Fig. 23): D = F_D D_law.  Not part of `all` (the paper's model of section 2).
 inline constexpr unsigned damage_factor = 1u << 6;
-/// Closure whose transverse restore engages over a closing depth, from an
-/// energy (closure.hpp, closure_depth_factor), instead of the paper's switch at
-/// L = L0.  Not part of `all`: an extension, for scenes where the switch pumps
-/// energy (docs/model.md section 7).
+/// With printed_closure only: the printed law's transverse restore engages
+/// over a closing depth (closure.hpp, closure_depth_factor) instead of the
+/// switch at L = L0 (the default closure has this ramp already).
 inline constexpr unsigned smooth_closure = 1u << 7;
 /// For a host with a contact model of its own: a broken beam gives no load at
 /// all (without it a broken, compressed pair is a frictionless contact over its
 /// Voronoi face, which the host's contacts would count a second time).  A
 /// damaged beam keeps its closure.  Not part of `all`.
 inline constexpr unsigned host_contact = 1u << 8;
-inline constexpr unsigned known = all | damping | planar | damage_factor | smooth_closure | host_contact;
+/// The closure of eq 13-14 as printed (current D, rotations from the rest
+/// state, switched at L = L0), instead of the default energy-consistent one
+/// (closure.hpp).  It creates energy (docs/model.md section 7): for
+/// comparison with the paper only.  Not part of `all`.
+inline constexpr unsigned printed_closure = 1u << 9;
+inline constexpr unsigned known =
+    all | damping | planar | damage_factor | smooth_closure | host_contact | printed_closure;
 }  // namespace effect
 
 /// Compile-time model: which effects, and which curvilinear rule.  Mode II*,
@@ -73,16 +78,22 @@ inline constexpr unsigned known = all | damping | planar | damage_factor | smoot
 template <unsigned Effects = effect::all, class CurvilinearRule = curvilinear::default_rule>
 struct model {
   static_assert((Effects & ~effect::known) == 0, "dbm::model: unknown effect bit");
+  static_assert((Effects & effect::smooth_closure) == 0 || (Effects & effect::printed_closure) != 0,
+                "dbm::model: effect::smooth_closure modifies effect::printed_closure only (the "
+                "default closure has its closing ramp already)");
   static constexpr unsigned effects = Effects;
   static constexpr bool damage = (Effects & effect::damage) != 0;
   static constexpr bool mode_II = damage && (Effects & effect::mode_II) != 0;
   static constexpr bool torsion = damage && (Effects & effect::torsion) != 0;
   static constexpr bool closure = damage && (Effects & effect::closure) != 0;
   static constexpr bool damage_factor = damage && (Effects & effect::damage_factor) != 0;
-  static constexpr bool smooth_closure = closure && (Effects & effect::smooth_closure) != 0;
+  static constexpr bool printed_closure = closure && (Effects & effect::printed_closure) != 0;
+  /// The default closure, which keeps its onset state (closure_onset).
+  static constexpr bool onset_closure = closure && !printed_closure;
+  static constexpr bool smooth_closure = printed_closure && (Effects & effect::smooth_closure) != 0;
   static constexpr bool host_contact = closure && (Effects & effect::host_contact) != 0;
   /// Closing depth of the transverse restore, in units of delta_e,I (0: the switch).
-  static constexpr double closure_depth = smooth_closure ? closure_depth_factor : 0.0;
+  static constexpr double closure_depth = onset_closure || smooth_closure ? closure_depth_factor : 0.0;
   static constexpr bool damping = (Effects & effect::damping) != 0;
   static constexpr bool planar = (Effects & effect::planar) != 0;
   using curvilinear_rule = CurvilinearRule;
@@ -101,6 +112,9 @@ struct damaging_beam {
   /// effect::damage_factor.  0 keeps the beam elastic (the loaded edges of
   /// the Carpiuc plates), 1 is the plain law.
   T damage_factor{1};
+  /// The default closure's damage and rotations at contact onset
+  /// (closure.hpp), read and written only with it.
+  closure_onset<T> onset{};
 };
 
 // ---- the one field list ------------------------------------------------------------
@@ -116,7 +130,9 @@ struct damaging_beam {
 //   K_closure         E0 A_voronoi / L0: K_closure of eq 14 is D times this
 //   damage_factor     F_D (paper section 4), read only with effect::damage_factor
 //   one_minus_D, broken (0 or 1, a T so that it is selected like the rest),
-//   dissipated_I, dissipated_II   the state
+//   dissipated_I, dissipated_II   the damage state
+//   onset_D, onset_theta_*  the default closure's state at contact onset
+//                     (closure_onset), stored only by a model with it
 #define DBM_BEAM_CONSTANT_FIELDS(X)                                                        \
   X(r1w) X(r1x) X(r1y) X(r1z) X(r2w) X(r2x) X(r2y) X(r2z)                                  \
   X(L0)                                                                                    \
@@ -125,7 +141,10 @@ struct damaging_beam {
   X(radius)                                                                                \
   X(K_closure)                                                                             \
   X(damage_factor)
-#define DBM_BEAM_STATE_FIELDS(X) X(one_minus_D) X(broken) X(dissipated_I) X(dissipated_II)
+#define DBM_BEAM_DAMAGE_STATE_FIELDS(X) X(one_minus_D) X(broken) X(dissipated_I) X(dissipated_II)
+#define DBM_BEAM_ONSET_STATE_FIELDS(X) \
+  X(onset_D) X(onset_theta_y1) X(onset_theta_z1) X(onset_theta_y2) X(onset_theta_z2) X(onset_theta_t)
+#define DBM_BEAM_STATE_FIELDS(X) DBM_BEAM_DAMAGE_STATE_FIELDS(X) DBM_BEAM_ONSET_STATE_FIELDS(X)
 
 #define DBM_DETAIL_DECLARE_FIELD(name) T name;
 #define DBM_DETAIL_COUNT_FIELD(name) +1
@@ -143,6 +162,8 @@ template <class T>
 struct beam_state {
   DBM_BEAM_STATE_FIELDS(DBM_DETAIL_DECLARE_FIELD)
   static constexpr std::size_t count = 0 DBM_BEAM_STATE_FIELDS(DBM_DETAIL_COUNT_FIELD);
+  /// Of which the default closure's onset state.
+  static constexpr std::size_t onset_count = 0 DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_COUNT_FIELD);
 };
 
 /// f(name, field) for every field of a beam_constants or beam_state, in the
@@ -244,8 +265,10 @@ damaging_beam<T> make_damaging_beam(int i, int j, const element_state<T>& e1,
 /// The kernel's state of a beam.
 template <class T>
 beam_state<T> kernel_state(const damaging_beam<T>& b) {
+  const closure_onset<T>& o = b.onset;
   return beam_state<T>{b.damage.one_minus_D, b.damage.broken ? T(1) : T(0), b.dissipated_I,
-                       b.dissipated_II};
+                       b.dissipated_II, o.D, o.theta_y1, o.theta_z1, o.theta_y2, o.theta_z2,
+                       o.theta_t};
 }
 
 /// Writes a kernel state back into a beam.
@@ -255,6 +278,8 @@ void set_kernel_state(damaging_beam<T>& b, const beam_state<T>& s) {
   b.damage.broken = s.broken != T(0);
   b.dissipated_I = s.dissipated_I;
   b.dissipated_II = s.dissipated_II;
+  b.onset = closure_onset<T>{s.onset_D, s.onset_theta_y1, s.onset_theta_z1,
+                             s.onset_theta_y2, s.onset_theta_z2, s.onset_theta_t};
 }
 
 /// What one step of the kernel computed: the loads (force on element 1, on
@@ -291,22 +316,54 @@ DBM_INLINE pseudo_mode_constants<T> mode_constants_of(const beam_constants<T>& c
   return m;
 }
 
-/// The closure stage for the model (zero without effect::closure).
+/// The undamaged transverse loads of the rotations since contact onset,
+/// theta - theta_c (stage 2 on the shifted angles, the current lever arm), and
+/// their energy psi_t0(theta - theta_c).
+template <class T>
+struct onset_response {
+  beam_local_forces<T> f;
+  T energy;
+};
+template <class T>
+DBM_INLINE onset_response<T> onset_response_of(const beam_constants<T>& c, const beam_state<T>& s,
+                                               const beam_kinematics<T>& k) {
+  beam_kinematics<T> d;
+  d.inv_L = k.inv_L;
+  d.elongation = T(0);
+  d.theta_y1 = k.theta_y1 - s.onset_theta_y1, d.theta_z1 = k.theta_z1 - s.onset_theta_z1;
+  d.theta_y2 = k.theta_y2 - s.onset_theta_y2, d.theta_z2 = k.theta_z2 - s.onset_theta_z2;
+  d.theta_t = k.theta_t - s.onset_theta_t;
+  const section_stiffness<T> st = stiffness_of(c);
+  const beam_energy<T> e = energy_split(st, d);
+  return onset_response<T>{undamaged_forces(st, d), T(e.bending + e.torsion)};
+}
+
+/// The closure stage for the model (zero without effect::closure): the
+/// printed law (closure_step) on the current 1 - D and broken flag, or the
+/// default one (closure_onset_step) on the onset state in s.  U_t: the
+/// undamaged transverse energy (printed law only).
 template <class Model, class T>
-DBM_INLINE closure_terms<T> closure_of(const beam_constants<T>& c, const T& one_minus_D, bool broken,
-                                       const beam_kinematics<T>& k, const T& transverse_energy) {
-  if constexpr (Model::closure) {
-    const T D = T(1) - one_minus_D;
+DBM_INLINE closure_terms<T> closure_of(const beam_constants<T>& c, const beam_state<T>& s,
+                                       const beam_kinematics<T>& k, const T& U_t) {
+  if constexpr (Model::onset_closure) {
+    // effect::host_contact: no Voronoi-face contact for a pair broken at onset.
+    const T K0 = Model::host_contact ? select(s.onset_D < T(1), c.K_closure, T(0)) : c.K_closure;
+    const T inv_dc = T(1) / (T(closure_depth_factor) * c.delta_e_I);
+    return closure_onset_step(s.onset_D, K0, k.elongation, onset_response_of(c, s, k).energy, inv_dc);
+  } else if constexpr (Model::closure) {
+    const T D = T(1) - s.one_minus_D;
+    const bool broken = s.broken != T(0);
     // effect::host_contact: no Voronoi-face contact for a broken pair (its
     // transverse restore is 0 already), so neither force nor energy.
     const T K0 = Model::host_contact ? select(broken, T(0), c.K_closure) : c.K_closure;
     if constexpr (Model::smooth_closure) {
       const T inv_dc = T(1) / (T(closure_depth_factor) * c.delta_e_I);
-      return closure_step<true>(D, broken, K0, k.elongation, transverse_energy, inv_dc);
+      return closure_step<true>(D, broken, K0, k.elongation, U_t, inv_dc);
     } else {
-      return closure_step<false>(D, broken, K0, k.elongation, transverse_energy, T(0));
+      return closure_step<false>(D, broken, K0, k.elongation, U_t, T(0));
     }
   } else {
+    (void)c, (void)s, (void)k, (void)U_t;
     return closure_terms<T>{T(0), T(0), T(0)};
   }
 }
@@ -314,10 +371,11 @@ DBM_INLINE closure_terms<T> closure_of(const beam_constants<T>& c, const T& one_
 }  // namespace detail
 
 /// The factors the damage and closure stages put on the undamaged forces:
-/// N = s_N N0 + N_add, every other force and moment times s_t.
+/// N = s_N N0 + N_add, every other force and moment times s_t, plus (default
+/// closure) w_c times the undamaged transverse loads of theta - theta_c.
 template <class T>
 struct load_factors {
-  T s_N{1}, s_t{1}, N_add{0};
+  T s_N{1}, s_t{1}, N_add{0}, w_c{0};
 };
 
 namespace detail {
@@ -376,8 +434,22 @@ DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T
     s.broken = select(broken, T(1), T(0));
     out.s_N = omd;
     out.s_t = omd;
-    if constexpr (Model::closure) {
-      const closure_terms<T> cl = closure_of<Model>(c, omd, broken, k, transverse);
+    if constexpr (Model::onset_closure) {
+      // Open (and finite): the onset state follows the beam, at no energy (the
+      // closure term is 0 for L >= L0); compressed, it stays frozen.
+      const T te = r.undamaged_energy.total();
+      const bool open = (k.elongation >= T(0)) & (T(te - te) == T(0));
+      s.onset_D = select(open, T(T(1) - omd), s.onset_D);
+      s.onset_theta_y1 = select(open, k.theta_y1, s.onset_theta_y1);
+      s.onset_theta_z1 = select(open, k.theta_z1, s.onset_theta_z1);
+      s.onset_theta_y2 = select(open, k.theta_y2, s.onset_theta_y2);
+      s.onset_theta_z2 = select(open, k.theta_z2, s.onset_theta_z2);
+      s.onset_theta_t = select(open, k.theta_t, s.onset_theta_t);
+      const closure_terms<T> cl = closure_of<Model>(c, s, k, transverse);
+      out.N_add = cl.normal_force;
+      out.w_c = cl.transverse_factor;
+    } else if constexpr (Model::closure) {
+      const closure_terms<T> cl = closure_of<Model>(c, s, k, transverse);
       out.N_add = cl.normal_force;
       out.s_t = omd + cl.transverse_factor;
     }
@@ -387,15 +459,24 @@ DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T
   return out;
 }
 
-/// Stage 5, world loads: the undamaged forces times the factors, rotated to
-/// the world frame.
-template <class T>
-DBM_INLINE void loads_stage(const beam_constants<T>& c, const beam_kinematics<T>& k,
+/// Stage 5, world loads: the undamaged forces times the factors (with the
+/// default closure, plus w_c times the transverse loads since onset, from the
+/// onset state in s), rotated to the world frame.
+template <class Model, class T>
+DBM_INLINE void loads_stage(const beam_constants<T>& c, const beam_state<T>& s, const beam_kinematics<T>& k,
                             const load_factors<T>& g, T* force_1, T* moment_1, T* moment_2) {
   const beam_local_forces<T> f0 = undamaged_forces(stiffness_of(c), k);
-  const beam_local_forces<T> f{g.s_N * f0.N + g.N_add, g.s_t * f0.F_y,  g.s_t * f0.F_z,
-                               g.s_t * f0.M_x,         g.s_t * f0.M_y1, g.s_t * f0.M_z1,
-                               g.s_t * f0.M_y2,        g.s_t * f0.M_z2};
+  beam_local_forces<T> f{g.s_N * f0.N + g.N_add, g.s_t * f0.F_y,  g.s_t * f0.F_z,
+                         g.s_t * f0.M_x,         g.s_t * f0.M_y1, g.s_t * f0.M_z1,
+                         g.s_t * f0.M_y2,        g.s_t * f0.M_z2};
+  if constexpr (Model::onset_closure) {
+    const beam_local_forces<T> fc = onset_response_of(c, s, k).f;
+    f.F_y += g.w_c * fc.F_y, f.F_z += g.w_c * fc.F_z, f.M_x += g.w_c * fc.M_x;
+    f.M_y1 += g.w_c * fc.M_y1, f.M_z1 += g.w_c * fc.M_z1;
+    f.M_y2 += g.w_c * fc.M_y2, f.M_z2 += g.w_c * fc.M_z2;
+  } else {
+    (void)s;
+  }
   world_loads(f, k, force_1, moment_1, moment_2);
 }
 
@@ -413,16 +494,16 @@ DBM_INLINE beam_step_result<T> beam_step(const beam_constants<T>& c, beam_state<
   beam_step_result<T> r;
   const detail::beam_kinematics<T> k = detail::kinematics_of(c, x1, q1, x2, q2);
   const load_factors<T> g = detail::damage_stage<Model>(c, s, k, r);
-  detail::loads_stage(c, k, g, r.force_1, r.moment_1, r.moment_2);
+  detail::loads_stage<Model>(c, s, k, g, r.force_1, r.moment_1, r.moment_2);
   return r;
 }
 
 /// Elastic energy the beam of constants c and state s stores in the state
 /// (x, q) of its elements, consistent with the loads beam_step<Model> returns
-/// for that damage state: (1 - D) times the undamaged energy plus the
-/// closure's part when compressed (the restored transverse share and the
-/// Voronoi-face spring D K0 (L - L0)^2 / 2).  Without effect::damage: the
-/// undamaged energy.
+/// for that state: (1 - D) times the undamaged energy plus the closure's part
+/// when compressed (the Voronoi-face spring and the restored transverse share:
+/// the psi of closure.hpp for the default closure).  Without effect::damage:
+/// the undamaged energy.
 template <class Model, class T>
 T beam_stored_energy(const beam_constants<T>& c, const beam_state<T>& s, const T* x1, const T* q1,
                      const T* x2, const T* q2) {
@@ -431,10 +512,8 @@ T beam_stored_energy(const beam_constants<T>& c, const beam_state<T>& s, const T
   if constexpr (!Model::damage) {
     return e.total();
   } else {
-    const T omd = s.one_minus_D;
-    const detail::closure_terms<T> cl =
-        detail::closure_of<Model>(c, omd, s.broken != T(0), k, T(e.bending + e.torsion));
-    return omd * e.total() + cl.energy;
+    const detail::closure_terms<T> cl = detail::closure_of<Model>(c, s, k, T(e.bending + e.torsion));
+    return s.one_minus_D * e.total() + cl.energy;
   }
 }
 

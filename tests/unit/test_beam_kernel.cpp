@@ -17,6 +17,7 @@
 #include "support.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -131,14 +132,18 @@ void compare_all_bits() {
   compare_bits<T, dbm::model<>>(h, &broken);
   compare_bits<T, dbm::model<fx::all, dbm::curvilinear::gauss_legendre<5>>>(h, &broken);
   compare_bits<T, dbm::model<fx::all | fx::damage_factor>>(h, &broken);
-  compare_bits<T, dbm::model<fx::all | fx::smooth_closure>>(h, &broken);
-  compare_bits<T, dbm::model<fx::all | fx::smooth_closure | fx::damage_factor>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all | fx::printed_closure>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all | fx::printed_closure | fx::smooth_closure>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all | fx::printed_closure | fx::smooth_closure | fx::damage_factor>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all | fx::printed_closure | fx::host_contact>>(h, &broken);
   compare_bits<T, dbm::model<fx::all | fx::host_contact>>(h, &broken);
   // The staged loop (one loop per stage over blocks; 7 leaves a partial block).
   compare_bits<T, dbm::model<fx::none>, dbm::staged_loop<128>>(h, &broken);
   compare_bits<T, dbm::model<>, dbm::staged_loop<128>>(h, &broken);
   compare_bits<T, dbm::model<>, dbm::staged_loop<7>>(h, &broken);
-  compare_bits<T, dbm::model<fx::all | fx::smooth_closure | fx::damage_factor>, dbm::staged_loop<128>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all | fx::damage_factor>, dbm::staged_loop<7>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all | fx::printed_closure | fx::smooth_closure | fx::damage_factor>,
+               dbm::staged_loop<128>>(h, &broken);
   // The histories do reach rupture (and then keep going: broken beams compared too).
   CHECK(broken > 2000);
 }
@@ -174,7 +179,8 @@ TEST_CASE_TEMPLATE("update_beams and update_beam give the same bits at large twi
           const dbm::element_state<T> b2{V<T>(L0 * stretch, T(1e-6), 0),
                                          Q<T>(Eigen::AngleAxis<T>(T(tw * deg), V<T>(1, 0, 0)))};
           auto beam = rest;
-          if (broken) beam.damage.broken = true, beam.damage.one_minus_D = 0;
+          // Broken while open: the default closure's onset damage is 1.
+          if (broken) beam.damage.broken = true, beam.damage.one_minus_D = 0, beam.onset.D = 1;
           dbm::beam_arrays<T> arr;
           arr.push_back(beam);
           dbm::beam_load_arrays<T> out;
@@ -206,7 +212,8 @@ TEST_CASE_TEMPLATE("update_beams and update_beam give the same bits at large twi
     check_model(dbm::model<fx::none>{}, broken);
     check_model(dbm::model<fx::damage>{}, broken);
     check_model(dbm::model<>{}, broken);
-    check_model(dbm::model<fx::all | fx::smooth_closure | fx::damage_factor>{}, broken);
+    check_model(dbm::model<fx::all | fx::damage_factor>{}, broken);
+    check_model(dbm::model<fx::all | fx::printed_closure | fx::smooth_closure | fx::damage_factor>{}, broken);
   }
   MESSAGE(cases << " cases");
   CHECK(mismatches == 0);
@@ -242,8 +249,9 @@ struct via_update_beam {
 template <int Pad, class Loop = dbm::default_loop>
 struct via_update_beams {
   static constexpr bool fused = std::is_same_v<Loop, dbm::fused_loop>;
-  static constexpr const char* name = Pad == 1 ? (fused ? "update_beams n = 1, fused" : "update_beams n = 1, staged")
-                                               : (fused ? "update_beams n = 4097, fused" : "update_beams n = 4097, staged");
+  static constexpr const char* name = Pad == 1    ? (fused ? "update_beams n = 1, fused" : "update_beams n = 1, staged")
+                                      : Pad == 17 ? (fused ? "update_beams n = 17, fused" : "update_beams n = 17, staged")
+                                                  : (fused ? "update_beams n = 4097, fused" : "update_beams n = 4097, staged");
   template <class Model, class T>
   static void step(std::vector<dbm::damaging_beam<T>>& beams, const std::vector<dbm::element_state<T>>& e,
                    std::vector<loads<T>>& out) {
@@ -506,4 +514,196 @@ TEST_CASE_TEMPLATE("contract: the energy identity, work = stored + dissipated, t
   MESSAGE(std::string(E::name) << ": work " << work << ", stored " << stored << ", dissipated " << dissipated);
   CHECK(dissipated > 0);
   CHECK(std::fabs(work - (stored + dissipated)) <= 0.03 * dissipated);
+}
+
+// ---- the closure's energy (docs/model.md section 7) --------------------------------
+
+// Every entry point again, with batches of 17 beams (vector loop and its
+// remainder; with staged_loop<7> several blocks and a partial one) instead of
+// 4097: these walks take 10^5 steps.
+#define DBM_ENERGY_ENTRIES                                                                            \
+  std::pair<float, via_update_beam>, std::pair<double, via_update_beam>,                              \
+      std::pair<float, via_update_beams<1>>, std::pair<double, via_update_beams<1>>,                  \
+      std::pair<float, via_update_beams<17, dbm::fused_loop>>,                                        \
+      std::pair<double, via_update_beams<17, dbm::fused_loop>>,                                       \
+      std::pair<float, via_update_beams<17, dbm::staged_loop<7>>>,                                    \
+      std::pair<double, via_update_beams<17, dbm::staged_loop<128>>>,                                 \
+      std::pair<float, via_slots>, std::pair<double, via_slots>
+
+namespace {
+
+/// A path of one beam along x: element 1 at the origin turned by phi1 about
+/// z, element 2 at (L0 + u, v, 0) turned by phi2 about z and twisted by tw
+/// about x; q = (u, v, phi1, phi2, tw).  The walks vary phi2 or tw, not both
+/// (the work below takes each increment about its fixed world axis).
+template <class T>
+struct planar_pair {
+  T L0 = T(3.6e-3);
+  std::vector<dbm::damaging_beam<T>> beams;
+  planar_pair() {
+    const dbm::element_state<T> a{V<T>(0, 0, 0), Q<T>::Identity()}, b{V<T>(L0, 0, 0), Q<T>::Identity()};
+    // A_voronoi / A = 2.6: the closure's Voronoi-face stiffness K_v is 2.6 K_b.
+    beams.push_back(dbm::make_damaging_beam(0, 1, a, b, T(189.5e9), T(0.3), T(1.08e-3), T(9.5e-6),
+                                            dbm::make_damage_parameters(T(50), T(8e-5), T(8))));
+  }
+  std::vector<dbm::element_state<T>> at(const std::array<double, 5>& q) const {
+    return {{V<T>(0, 0, 0), Q<T>(Eigen::AngleAxis<T>(T(q[2]), V<T>(0, 0, 1)))},
+            {V<T>(L0 + T(q[0]), T(q[1]), 0),
+             Q<T>(Eigen::AngleAxis<T>(T(q[4]), V<T>(1, 0, 0))) * Q<T>(Eigen::AngleAxis<T>(T(q[3]), V<T>(0, 0, 1)))}};
+  }
+  double dissipated() const { return double(beams[0].dissipated_I) + double(beams[0].dissipated_II); }
+  template <class Model>
+  double stored(const std::array<double, 5>& q) const {
+    const auto e = at(q);
+    return double(dbm::stored_energy<Model>(beams[0], e[0], e[1]));
+  }
+  /// Walks q(s), s in [0, 1], in n steps, each evaluated at its midpoint
+  /// (the kernel then advances the state there); returns the work supplied.
+  template <class Model, class E, class Path>
+  double walk(const Path& q, int n) {
+    double work = 0;
+    std::vector<loads<T>> l;
+    for (int k = 0; k < n; ++k) {
+      const std::array<double, 5> q0 = q(double(k) / n), q1 = q(double(k + 1) / n), qm = q((k + 0.5) / n);
+      E::template step<Model>(beams, at(qm), l);
+      // Supplied = minus the work of the beam's loads on the elements (F2 = -F1).
+      work -= -double(l[0].f1.x()) * (q1[0] - q0[0]) - double(l[0].f1.y()) * (q1[1] - q0[1]) +
+              double(l[0].m1.z()) * (q1[2] - q0[2]) + double(l[0].m2.z()) * (q1[3] - q0[3]) +
+              double(l[0].m2.x()) * (q1[4] - q0[4]);
+    }
+    return work;
+  }
+};
+
+std::array<double, 5> lerp(const std::array<double, 5>& a, const std::array<double, 5>& b, double s) {
+  std::array<double, 5> q;
+  for (int c = 0; c < 5; ++c) q[c] = a[c] + s * (b[c] - a[c]);
+  return q;
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("closure T1: compress, damage by twist while compressed, unload", P, DBM_ENERGY_ENTRIES) {
+  using T = typename P::first_type;
+  using E = typename P::second_type;
+  INFO(std::string(E::name));
+  // From D0 (a tension pre-damage, then back to rest): compress by a (past the
+  // closing ramp), twist element 2 at fixed compression until D has grown to
+  // D1 (torsion in mode II*), twist back, unload.  The printed law gives back a^2 (D1 - D0) (K_v - K_b)
+  // / 2 more than it received (the closed pair's axial stiffness
+  // (1 - D) K_b + D K_v rose with D); the default law gives back exactly what
+  // it received minus what it dissipated.
+  auto run = [&](auto model_tag, double& D0, double& D1, double& extra, double& dissipated) {
+    using Model = decltype(model_tag);
+    planar_pair<T> p;
+    const double de = double(p.beams[0].modes.delta_e_I);
+    const double a = 3 * dbm::closure_depth_factor * de, twist = 0.0028;  // D: 0.61 -> ~0.85
+    const std::array<double, 5> rest{0, 0, 0, 0, 0}, pre{2 * de, 0, 0, 0, 0}, closed{-a, 0, 0, 0, 0},
+        bent{-a, 0, 0, 0, twist};
+    p.template walk<Model, E>([&](double s) { return lerp(rest, pre, s); }, 200);
+    p.template walk<Model, E>([&](double s) { return lerp(pre, rest, s); }, 200);
+    D0 = double(p.beams[0].damage.damage());
+    const double W0 = p.dissipated();
+    const int n = sizeof(T) == 4 ? 4000 : 20000;
+    double W = p.template walk<Model, E>([&](double s) { return lerp(rest, closed, s); }, n);
+    W += p.template walk<Model, E>([&](double s) { return lerp(closed, bent, s); }, n);
+    D1 = double(p.beams[0].damage.damage());
+    W += p.template walk<Model, E>([&](double s) { return lerp(bent, closed, s); }, n);
+    W += p.template walk<Model, E>([&](double s) { return lerp(closed, rest, s); }, n);
+    dissipated = p.dissipated() - W0;
+    extra = -W;  // given back minus received over the closed path
+    const double K_b = double(p.beams[0].bond.props.E0 * p.beams[0].bond.props.area() / p.L0);
+    const double K_v = double(kernel_constants(p.beams[0]).K_closure);
+    return 0.5 * a * a * (D1 - D0) * (K_v - K_b);
+  };
+  double D0, D1, extra, dissipated;
+  const double predicted = run(dbm::model<fx::all | fx::printed_closure>{}, D0, D1, extra, dissipated);
+  MESSAGE(std::string(E::name) << ": printed: D " << D0 << " -> " << D1 << ", given back - received " << extra
+                               << " J, predicted " << predicted << " J");
+  REQUIRE(D0 > 0.1);
+  REQUIRE(D1 > D0 + 0.05);
+  REQUIRE(D1 < 0.99);  // not broken: the printed law's restore still on
+  CHECK(std::fabs(extra - predicted) <= 0.02 * predicted);
+  double D0n, D1n, extra_n, dissipated_n;
+  const double scale = run(dbm::model<>{}, D0n, D1n, extra_n, dissipated_n);
+  MESSAGE(std::string(E::name) << ": default: D " << D0n << " -> " << D1n << ", given back - received " << extra_n
+                               << " J, dissipated " << dissipated_n << " J");
+  REQUIRE(D1n > D0n + 0.05);
+  CHECK(dissipated_n > 0);
+  // Received = given back + dissipated: nothing extra.
+  CHECK(std::fabs(extra_n + dissipated_n) <= 0.02 * scale);
+  CHECK(std::fabs(extra_n + dissipated_n) <= 0.01 * dissipated_n);
+}
+
+TEST_CASE_TEMPLATE("closure T2: random closed paths: work - change of psi = dissipated >= 0", P,
+                   DBM_ENERGY_ENTRIES) {
+  using T = typename P::first_type;
+  using E = typename P::second_type;
+  using Model = dbm::model<>;
+  INFO(std::string(E::name));
+  // Closed paths q(s) = q0 + A sin(2 pi s) + B (1 - cos(2 pi s)) in (elongation,
+  // transverse motion, both end rotations), in one plane (where the undamaged
+  // beam is exactly conservative, beam.hpp), crossing between tension and
+  // compression, from a random pre-damage; small amplitudes (no damage growth:
+  // the work is the change of psi) and large ones (growth: the excess is the
+  // energy booked as dissipated).
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const double two_pi = 6.283185307179586;
+  int grew = 0, still = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    planar_pair<T> p;
+    const double de = double(p.beams[0].modes.delta_e_I), L0 = double(p.L0);
+    const double pre = (2.5 + u(rng)) * de, phi_e = de / L0;
+    p.template walk<Model, E>([&](double s) { return lerp({0, 0, 0, 0, 0}, {pre, 0, 0, 0, 0}, s); }, 100);
+    const bool large = trial % 2 == 1;
+    const double amp = large ? 6 : 0.3;  // in units of the elastic limit (de, de / L0)
+    const std::array<double, 5> q0{0.2 * de * u(rng), 0, phi_e * u(rng), phi_e * u(rng), 0};
+    std::array<double, 5> A{}, B{};
+    for (int c = 0; c < 4; ++c) {
+      const double unit = c < 2 ? de * (c == 1 ? 3 : 1) : phi_e;
+      A[c] = amp * unit * u(rng), B[c] = amp * unit * u(rng);
+    }
+    // Elongation: small paths stay below the pre-damage opening and go down
+    // through the closing ramp to twice its depth; large ones go past it in
+    // tension too.
+    std::array<double, 5> start = q0;
+    start[0] = large ? 0 : 0.3 * pre;
+    A[0] = large ? 16 * de : 0.2 * pre * u(rng);
+    B[0] = -dbm::closure_depth_factor * de;
+    auto path = [&](double s) {
+      std::array<double, 5> q = start;
+      for (int c = 0; c < 4; ++c) q[c] = start[c] + A[c] * std::sin(two_pi * s) + B[c] * (1 - std::cos(two_pi * s));
+      return q;
+    };
+    // Start on the path, in its state there.
+    std::vector<loads<T>> l;
+    E::template step<Model>(p.beams, p.at(start), l);
+    const double psi0 = p.template stored<Model>(start), W0 = p.dissipated(), D0 = double(p.beams[0].damage.damage());
+    double psi_max = 0;
+    for (int k = 0; k <= 64; ++k) psi_max = std::max(psi_max, p.template stored<Model>(path(k / 64.0)));
+    // The growth term is first order in the step: 20000 steps keep it below
+    // 0.4% of the dissipated energy (float measured 4% at 4000).
+    const int n = 20000;
+    const double W = p.template walk<Model, E>(path, n);
+    const double psi1 = p.template stored<Model>(start), dissipated = p.dissipated() - W0;
+    const double D1 = double(p.beams[0].damage.damage());
+    const double excess = W - (psi1 - psi0);
+    MESSAGE(std::string(E::name) << " trial " << trial << ": D " << D0 << " -> " << D1 << ", work - dpsi "
+                                 << excess << " J, dissipated " << dissipated << " J, max psi " << psi_max << " J");
+    REQUIRE(D0 > 0.05);
+    if (large) {
+      REQUIRE(D1 > D0);
+      ++grew;
+      CHECK(dissipated > 0);
+      CHECK(std::fabs(excess - dissipated) <= 0.01 * dissipated);
+    } else {
+      REQUIRE(D1 == D0);
+      ++still;
+      CHECK(dissipated == 0);
+      CHECK(std::fabs(excess) <= (sizeof(T) == 4 ? 1e-3 : 1e-6) * psi_max);
+    }
+  }
+  CHECK(grew == 4);
+  CHECK(still == 4);
 }

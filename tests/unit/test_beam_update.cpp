@@ -142,44 +142,82 @@ TEST_CASE_TEMPLATE("closure restores the compressive stiffness of a damaged beam
   auto damaged = [] {
     fixture<T> f;
     const T de = f.beam.modes.delta_e_I;
-    dbm::update_beam(f.beam, f.e1, f.moved(T(3) * de));  // tension: D ~ 0.5
+    dbm::update_beam(f.beam, f.e1, f.moved(T(3) * de));  // tension: D ~ 0.5, onset at rest rotations
     return f;
   };
-  fixture<T> with = damaged(), without = damaged(), intact;
-  const T D = with.beam.damage.damage();
-  REQUIRE(D > T(0.1));
-  REQUIRE(D < T(0.99));
-  const T c = T(-0.5) * with.beam.modes.delta_e_I;  // compression, no further damage
-  const auto rw = dbm::update_beam<dbm::model<>>(with.beam, with.e1, with.moved(c, T(1e-4), T(1e-4)));
-  const auto rn = dbm::update_beam<dbm::model<dbm::effect::all & ~dbm::effect::closure>>(
-      without.beam, without.e1, without.moved(c, T(1e-4), T(1e-4)));
-  const auto r0 = dbm::update_beam<dbm::model<>>(intact.beam, intact.e1, intact.moved(c, T(1e-4), T(1e-4)));
-  CHECK(with.beam.damage.damage() == D);
-  const auto& p = intact.beam.bond.props;
-  const V<T> a = intact.axis();
-  // Normal: (1 - D) E0 A + D E0 A_voronoi (eq 14) against (1 - D) E0 A without closure.
-  const T N0 = r0.loads.force_1.dot(a), Nw = rw.loads.force_1.dot(a), Nn = rn.loads.force_1.dot(a);
-  DBM_CHECK_CLOSE(Nn, (T(1) - D) * N0, 1e3 * eps, 0);
-  DBM_CHECK_CLOSE(Nw, N0 * ((T(1) - D) + D * with.beam.A_voronoi / p.area()), 1e3 * eps, 0);
-  // Moments: undamaged with closure, degraded without.
-  DBM_CHECK_CLOSE(rw.loads.moment_2.norm(), r0.loads.moment_2.norm(), 1e3 * eps, 0);
-  DBM_CHECK_CLOSE(rn.loads.moment_2.norm(), (T(1) - D) * r0.loads.moment_2.norm(), 1e3 * eps, 0);
-  // With effect::smooth_closure, within the closing depth the restore is
-  // partial: g = depth / delta_c.
-  {
+  const T de = fixture<T>{}.beam.modes.delta_e_I;
+  // The printed law restores at once (L < L0); the default one past its
+  // closing ramp (2 delta_c here); both then give (eq 13-14) the normal
+  // stiffness (1 - D) E0 A + D E0 A_voronoi and the undamaged moments (the
+  // onset rotations are those at rest).
+  auto check_restore = [&](auto model_tag, T c) {
+    using Model = decltype(model_tag);
+    fixture<T> with = damaged(), without = damaged(), intact;
+    const T D = with.beam.damage.damage();
+    REQUIRE(D > T(0.1));
+    REQUIRE(D < T(0.99));
+    const auto rw = dbm::update_beam<Model>(with.beam, with.e1, with.moved(c, T(1e-4), T(1e-4)));
+    const auto rn = dbm::update_beam<dbm::model<dbm::effect::all & ~dbm::effect::closure>>(
+        without.beam, without.e1, without.moved(c, T(1e-4), T(1e-4)));
+    const auto r0 = dbm::update_beam<Model>(intact.beam, intact.e1, intact.moved(c, T(1e-4), T(1e-4)));
+    CHECK(with.beam.damage.damage() == D);
+    const auto& p = intact.beam.bond.props;
+    const V<T> a = intact.axis();
+    const T N0 = r0.loads.force_1.dot(a), Nw = rw.loads.force_1.dot(a), Nn = rn.loads.force_1.dot(a);
+    DBM_CHECK_CLOSE(Nn, (T(1) - D) * N0, 1e3 * eps, 0);
+    DBM_CHECK_CLOSE(Nw, N0 * ((T(1) - D) + D * with.beam.A_voronoi / p.area()), 1e3 * eps, 0);
+    // Moments: undamaged with closure, degraded without.
+    DBM_CHECK_CLOSE(rw.loads.moment_2.norm(), r0.loads.moment_2.norm(), 1e3 * eps, 0);
+    DBM_CHECK_CLOSE(rn.loads.moment_2.norm(), (T(1) - D) * r0.loads.moment_2.norm(), 1e3 * eps, 0);
+    return D;
+  };
+  const T D = check_restore(dbm::model<dbm::effect::all | dbm::effect::printed_closure>{}, T(-0.5) * de);
+  check_restore(dbm::model<>{}, T(-2 * dbm::closure_depth_factor) * de);
+  // Within the closing depth the restore is partial, g = depth / delta_c: for
+  // the printed law with effect::smooth_closure, and for the default.
+  auto check_ramp = [&](auto model_tag) {
+    using Model = decltype(model_tag);
     fixture<T> half = damaged(), ref = fixture<T>{};
-    const T ch = T(-0.25 * dbm::closure_depth_factor) * half.beam.modes.delta_e_I;
-    using smooth = dbm::model<dbm::effect::all | dbm::effect::smooth_closure>;
-    const auto rh = dbm::update_beam<smooth>(half.beam, half.e1, half.moved(ch, T(1e-4), T(1e-4)));
-    const auto rr = dbm::update_beam<smooth>(ref.beam, ref.e1, ref.moved(ch, T(1e-4), T(1e-4)));
+    const T ch = T(-0.25 * dbm::closure_depth_factor) * de;
+    const auto rh = dbm::update_beam<Model>(half.beam, half.e1, half.moved(ch, T(1e-4), T(1e-4)));
+    const auto rr = dbm::update_beam<Model>(ref.beam, ref.e1, ref.moved(ch, T(1e-4), T(1e-4)));
     DBM_CHECK_CLOSE(rh.loads.moment_2.norm(), ((T(1) - D) + T(0.25) * D) * rr.loads.moment_2.norm(), 1e4 * eps, 0);
-  }
+  };
+  check_ramp(dbm::model<dbm::effect::all | dbm::effect::printed_closure | dbm::effect::smooth_closure>{});
+  check_ramp(dbm::model<>{});
   // In tension closure does nothing.
   fixture<T> t1 = damaged(), t2 = damaged();
   const auto a1 = dbm::update_beam<dbm::model<>>(t1.beam, t1.e1, t1.moved(T(1e-7)));
   const auto a2 = dbm::update_beam<dbm::model<dbm::effect::all & ~dbm::effect::closure>>(
       t2.beam, t2.e1, t2.moved(T(1e-7)));
   CHECK(a1.loads.force_1 == a2.loads.force_1);
+}
+
+TEST_CASE_TEMPLATE("default closure: onset state taken while open, frozen while closed", T, float, double) {
+  // Bent while open, then compressed: the closed crack carries the moments of
+  // the rotations since onset, not of those from the rest state; a beam broken
+  // while closed keeps its restore until it reopens, then is a contact pair.
+  fixture<T> f;
+  const T de = f.beam.modes.delta_e_I;
+  const T bend = T(2e-4);
+  dbm::update_beam(f.beam, f.e1, f.moved(T(3) * de, T(0), bend));  // open, damaged, bent
+  const T D = f.beam.damage.damage();
+  REQUIRE(D > T(0.1));
+  CHECK(f.beam.onset.D == D);
+  CHECK(f.beam.onset.theta_y1 + f.beam.onset.theta_z1 + f.beam.onset.theta_y2 + f.beam.onset.theta_z2 != T(0));
+  const dbm::closure_onset<T> taken = f.beam.onset;
+  const T deep = T(-2 * dbm::closure_depth_factor) * de;
+  auto bent_closed = dbm::update_beam(f.beam, f.e1, f.moved(deep, T(0), bend));
+  // Same rotations as at onset: only the damaged beam's moments, (1 - D) M(theta).
+  fixture<T> ref;
+  const auto r0 = dbm::update_beam<dbm::model<dbm::effect::none>>(ref.beam, ref.e1, ref.moved(deep, T(0), bend));
+  const T eps = std::numeric_limits<T>::epsilon();
+  DBM_CHECK_CLOSE(bent_closed.loads.moment_2.norm(), (T(1) - D) * r0.loads.moment_2.norm(), 1e4 * eps, 0);
+  CHECK(f.beam.onset.D == taken.D);
+  CHECK(f.beam.onset.theta_y2 == taken.theta_y2);
+  // Reopened: the onset state follows the beam again.
+  dbm::update_beam(f.beam, f.e1, f.moved(T(0.5) * de, T(0), T(0)));
+  CHECK(f.beam.onset.theta_y2 != taken.theta_y2);
 }
 
 TEST_CASE_TEMPLATE("a broken beam: nothing in tension, frictionless contact in compression", T,

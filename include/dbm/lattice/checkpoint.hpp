@@ -24,8 +24,9 @@ namespace lattice {
 namespace checkpoint {
 
 /// Format version this build writes and reads.  2: the beam state is the
-/// kernel's field list (beam_kernel.hpp), in its order.
-inline constexpr std::uint32_t version = 2;
+/// kernel's field list (beam_kernel.hpp), in its order; 3: that list holds the
+/// default closure's onset state.
+inline constexpr std::uint32_t version = 3;
 inline constexpr char magic[8] = {'D', 'B', 'M', 'C', 'K', 'P', 'T', '\0'};
 
 /// FNV-1a, 64 bits.

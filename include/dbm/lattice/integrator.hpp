@@ -412,9 +412,11 @@ public:
   }
   /// The part of bytes_per_beam() a step reads and writes: state, constants,
   /// outputs and gather entries (the set-up copy is not touched by a step, nor
-  /// the damage factors without effect::damage_factor).
+  /// the damage factors without effect::damage_factor, nor the closure's onset
+  /// state without the default closure).
   static constexpr std::size_t step_bytes_per_beam() {
-    return beam_arrays<T>::bytes_per_beam() - (Model::damage_factor ? 0 : sizeof(T)) +
+    return beam_arrays<T>::bytes_per_beam() - (Model::damage_factor ? 0 : sizeof(T)) -
+           (Model::onset_closure ? 0 : beam_state<T>::onset_count * sizeof(T)) +
            beam_load_arrays<T>::bytes_per_beam() + 2 * sizeof(int);
   }
   /// Memory of the per-element data, bytes per element: position, velocity,

@@ -57,10 +57,10 @@ namespace verify {
 
 /// The paper's model of section 4 in 2D: damage, both pseudo modes, closure,
 /// the corrective factor F_D, a planar scene.
-/// The closure engages its restore over a closing depth (effect::smooth_closure):
-/// with the paper's switch these plates blew up (docs/model.md section 7, "Closure").
-using carpiuc_model = dbm::model<dbm::effect::all | dbm::effect::damage_factor | dbm::effect::planar |
-                                 dbm::effect::smooth_closure>;
+/// The default closure (energy-consistent, its restore engaged over a closing
+/// depth): with the printed switch these plates blew up (docs/model.md
+/// section 7, "Closure").
+using carpiuc_model = dbm::model<dbm::effect::all | dbm::effect::damage_factor | dbm::effect::planar>;
 /// The same without the unilateral effect.
 using carpiuc_model_without_closure =
     dbm::model<dbm::effect::damage | dbm::effect::mode_II | dbm::effect::torsion |
