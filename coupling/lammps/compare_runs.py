@@ -85,8 +85,8 @@ def main():
                              ("Gf", TOL_PEAK_GF), ("broken", TOL_BROKEN)):
                 if not m[key] <= tol:
                     failures.append(f"{first} vs {a.reference}: {key} difference {m[key]:.3g} > {tol:g}")
-            if not (cs["failed"] and rs["failed"]):
-                failures.append("the runs did not reach complete failure")
+            if cs["failed"] != rs["failed"]:
+                failures.append("one run reached complete failure, the other not")
     if a.json:
         pathlib.Path(a.json).write_text(json.dumps(measured, indent=2) + "\n")
     for r in a.runs[1:]:

@@ -188,7 +188,11 @@ int run_reference(const settings& st) {
   std::printf("peak stress %.6g Pa at strain %.4g; G_f = %.4g J/m^2; %s after %ld steps (%d broken); %.3f s\n",
               c.peak, c.peak_strain, c.work_per_area, c.failed ? "complete failure" : "NOT failed",
               lat.steps(), lat.broken_count(), wall);
-  return c.failed ? 0 : 2;
+  // A finished run exits 0, failed or not (summary.json says which): with the
+  // energy-consistent closure a tension specimen keeps a tail of a fifth of its
+  // peak far past it (docs/verification.md), so complete failure is not reached
+  // by every --max-strain.
+  return 0;
 }
 
 int run_lammps(const settings& st, int rank, int ranks) {
@@ -338,9 +342,7 @@ int run_lammps(const settings& st, int rank, int ranks) {
                 c->peak, c->peak_strain, c->work_per_area, c->failed ? "complete failure" : "NOT failed",
                 steps, broken, wall);
   }
-  int failed = rank == 0 ? c->failed : 0;
-  MPI_Bcast(&failed, 1, MPI_INT, 0, MPI_COMM_WORLD);
-  return failed ? 0 : 2;
+  return 0;  // finished, failed or not (see the reference run's return)
 }
 
 }  // namespace

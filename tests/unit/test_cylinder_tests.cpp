@@ -116,22 +116,29 @@ TEST_CASE("tiny cylinder in tension: a peak, then softening, finite throughout")
 
 #ifndef DBM_CYLINDER_TESTS_SANITIZED
 
-TEST_CASE("tension: a peak, softening to complete failure, G_f in its band, damage in one plane") {
+TEST_CASE("tension: a peak, softening with the energy balance holding, damage gathered in a band") {
   const auto& r = tension_seed_1();
   const double loc = localisation(r, 0.070);
   MESSAGE("tension 300 elements, 100 mm/s, seed 1: peak " << r.peak_stress << " Pa at strain " << r.peak_strain
           << ", G_f " << r.Gf << " J/m^2, " << r.raised_beams << " raised beams, localisation " << loc
-          << ", final stress " << r.curve.back().stress);
-  REQUIRE(r.completed);
-  // A peak, then the stress falls to below 1% of it (complete failure).
-  CHECK(r.curve.back().stress < 0.01 * r.peak_stress);
+          << ", final stress " << r.curve.back().stress << ", " << r.snapshots.size() << " snapshots, balance error "
+          << r.max_energy_error);
+  // No energy created or lost through the end of the run (the printed closure
+  // made 264% here, and the specimen then shattered: its "complete failure").
+  CHECK(r.max_energy_error <= 0.02);
+  // A peak, then softening; the lattice keeps a tail (measured 0.17 of the
+  // peak at 4e-3, 30 x the peak strain; without closure the same): complete
+  // failure is not reached (docs/verification.md, "Tension").
+  CHECK(!r.completed);
+  CHECK(r.curve.back().stress < 0.25 * r.peak_stress);
   CHECK(r.curve.back().strain > 2 * r.peak_strain);
-  // Peak: measured 3.11 MPa (seeds 1-3: 3.11, 3.90, 4.17 MPa).
+  // Peak: measured 3.11 MPa (seeds 1-3 with the printed closure: 3.11, 3.90, 4.17 MPa).
   CHECK(r.peak_stress > 2.5e6);
   CHECK(r.peak_stress < 5.0e6);
-  // G_f: measured 165 J/m^2 (seeds 1-3: 165, 185, 195), band 0.8 x min to 1.2 x max.
-  CHECK(r.Gf > 132);
-  CHECK(r.Gf < 233);
+  // G_f up to 4e-3: measured 259 J/m^2 (the tail's share; 165 with the printed
+  // closure, whose run ended by shattering); band 0.8 to 1.2 x.
+  CHECK(r.Gf > 207);
+  CHECK(r.Gf < 311);
   // Before the peak the stress-displacement work is the energy the lattice holds.
   double work = 0, u0 = 0, s0 = 0;
   for (const auto& p : r.curve) {
@@ -145,9 +152,10 @@ TEST_CASE("tension: a peak, softening to complete failure, G_f in its band, dama
     }
   }
   // The broken beams gather in a band normal to the axis (paper Fig. 8-9): a
-  // fifth of the height holds most of them (uniform damage: about 0.2).
-  CHECK(loc > 0.4);
-  // The four damage snapshots past the peak (Fig. 8 a-d) are in order.
+  // fifth of the height holds a third of them (measured 0.35; uniform damage:
+  // about 0.2).
+  CHECK(loc > 0.3);
+  // The damage snapshots past the peak (Fig. 8 a-d) are in order.
   REQUIRE(r.snapshots.size() == 4);
   for (std::size_t k = 1; k < r.snapshots.size(); ++k) CHECK(r.snapshots[k].step >= r.snapshots[k - 1].step);
 }
@@ -161,8 +169,9 @@ TEST_CASE("alpha: no influence on the tensile peak, an influence on the compress
   for (int k = 0; k < 2; ++k) {
     const auto rt = ex::run_cylinder_test<ex::with_closure>(small(ex::loading_program::tension, alphas[k]));
     const auto rc = ex::run_cylinder_test<ex::with_closure>(small(ex::loading_program::compression, alphas[k]));
-    CHECK(rt.completed);
+    CHECK(rt.balance_holds());  // the tail: no complete failure (see above)
     CHECK(rc.completed);
+    CHECK(rc.balance_holds());
     CHECK(rt.raised_beams <= 1);
     t[k] = rt.peak_stress, c[k] = rc.peak_compressive_stress;
   }
@@ -185,8 +194,11 @@ TEST_CASE("compression: strength a multiple of the tensile one; clamped ends str
   MESSAGE("compression 300 elements, 250 mm/s: free " << f.peak_compressive_stress << " Pa, clamped "
           << c.peak_compressive_stress << " Pa; compression / tension " << ratio << ", localisation (free) "
           << localisation(f, 0.070));
+  MESSAGE("balance errors: free " << f.max_energy_error << ", clamped " << c.max_energy_error);
   REQUIRE(f.completed);
   REQUIRE(c.completed);
+  CHECK(f.balance_holds());
+  CHECK(c.balance_holds());
   // Past the peak into the softening.
   CHECK(-f.curve.back().stress < 0.3 * f.peak_compressive_stress);
   // Measured 11.6 (seeds 1-3: 11.6, 8.6, 10.0; paper about 10).
@@ -194,8 +206,9 @@ TEST_CASE("compression: strength a multiple of the tensile one; clamped ends str
   CHECK(ratio < 15);
   // Measured 1.80.
   CHECK(c.peak_compressive_stress > 1.2 * f.peak_compressive_stress);
-  // Compression damages the whole specimen rather than one plane (Fig. 15).
-  CHECK(localisation(f, 0.070) < 0.5 * localisation(t, 0.070));
+  // Compression damages the whole specimen rather than one plane (Fig. 15):
+  // measured 0.24 against 0.35 in tension.
+  CHECK(localisation(f, 0.070) < 0.8 * localisation(t, 0.070));
 }
 
 TEST_CASE("tension, unloading, compression: closure restores the initial stiffness, none does not") {
@@ -206,6 +219,7 @@ TEST_CASE("tension, unloading, compression: closure restores the initial stiffne
   const auto without = ex::run_cylinder_test<ex::without_closure>(o, s);
   for (const auto* r : {&with, &without}) {
     REQUIRE(r->completed);
+    CHECK(r->balance_holds());
     REQUIRE(r->E_initial.points >= 3);
     REQUIRE(r->E_unloading.points >= 3);
     REQUIRE(r->E_compression.points >= 3);

@@ -151,6 +151,55 @@ TEST_CASE_TEMPLATE("tension to rupture: energy balance with damage", T, float, d
   CHECK(std::abs(e.balance()) <= 1.5e-2 * e.external_work);
 }
 
+TEST_CASE_TEMPLATE("the supports' work: reactions times imposed motion, balance to the scheme's accuracy", T,
+                   float, double) {
+  // Elastic lattice, clamped bottom, top pulled then pushed back (a velocity
+  // that changes sign, and an impulsive start): the external work is the
+  // trapezoid of the top group's reaction (reaction(), sampled every step)
+  // times its imposed displacement, plus the kinetic energy of the start; the
+  // balance then holds to the scheme's O(dt^2), far below the h^2 F^2 / (2 m)
+  // per reset that counting the resets' kinetic energy adds.
+  const dbm_test::grid_lattice g(3, 3, 6);
+  using M = dbm::model<fx::none>;
+  dbm::lattice::integrator<T, M> lat(g, concrete(), 0.3);
+  const auto [b, t] = tension(lat, g, 0.0);
+  const double v = 0.05;
+  const double period = 4000 * double(lat.dt());
+  lat.impose_velocity(t, dof::z, [&](double time) { return time < 0.5 * period ? v : -v; });
+  double W = 0, R_prev = lat.reaction(t)[2], u_prev = 0, e_max = 0, W_max = 0;
+  for (int k = 0; k < 4000; ++k) {
+    lat.step();
+    const double R = lat.reaction(t)[2], u = lat.imposed_displacement(t, dof::z);
+    W += 0.5 * (R + R_prev) * (u - u_prev);
+    R_prev = R, u_prev = u;
+    if (k % 50 == 0) {
+      const auto e = lat.energy();
+      e_max = std::max(e_max, std::abs(e.balance()));
+      W_max = std::max(W_max, e.external_work);
+    }
+  }
+  const auto e = lat.energy();
+  // The kinetic energy the impulsive start gives the top layer (9 elements).
+  double m_top = 0;
+  for (int i : lat.group_elements(t)) m_top += double(lat.masses()[i]);
+  const double start = 0.5 * m_top * v * v;
+  CAPTURE(W);
+  CAPTURE(e.external_work);
+  CAPTURE(start);
+  CAPTURE(e_max);
+  CHECK(W_max > 100 * start);  // the elastic work dominates
+  // The same trapezoid as support_work(), plus the start's impulse (the jump
+  // of v at half period keeps |v|: no kinetic energy): equal up to the order
+  // of the sums in double; in float the elements move at float(v), not v
+  // (relative 1e-8).
+  const bool is_float = std::is_same_v<T, float>;
+  CHECK(std::abs(e.external_work - W - start) <= (is_float ? 1e-7 : 1e-12) * W_max);
+  // Double: measured 2e-10 of the work at dt = 0.3 dt_crit.  Float: the stored
+  // energy is evaluated from float positions, whose rounding (6e-8 of 5 cm) is
+  // a few percent of the elongations here: not a test of the scheme.
+  if (!is_float) CHECK(e_max <= 1e-6 * W_max);
+}
+
 TEST_CASE("the energy residual of a damaging run is first order in dt") {
   const auto coarse = tension_to_rupture<double>(0.1), fine = tension_to_rupture<double>(0.05);
   const double rc = std::abs(coarse.balance()) / coarse.external_work;

@@ -16,7 +16,9 @@
 //      per element the sum over its beam ends in a fixed order (parallel over
 //      elements): bit-identical for any number of threads, no atomics
 //   5. kick with the new forces; prescribed degrees of freedom again imposed
-// External work = the kinetic energy the supports' resets add (see impose()).
+// External work: the supports' reactions times the imposed motion, integrated
+// like the beams' own work (see support_work()); with it the energy balance
+// holds to the integrator's accuracy (energies::balance()).
 // Angular velocities and torques are in the world frame; with spherical
 // inertia the rotational equation has no gyroscopic term.
 //
@@ -85,7 +87,18 @@ struct energies {
   double kinetic = 0, elastic = 0, dissipated = 0, damping = 0, external_work = 0;
   double initial = 0;  ///< kinetic + elastic at construction
   double balance() const { return kinetic + elastic + dissipated + damping - external_work - initial; }
+  /// |balance()| over the energy supplied so far (external work plus the
+  /// initial energy), 0 before any: the measure every example reports (its
+  /// largest value over a run; a run above 2% broke its balance).
+  double balance_error() const {
+    const double supplied = external_work + initial;
+    return supplied > 0 ? std::abs(balance()) / supplied : 0.0;
+  }
 };
+
+/// The largest energy-balance error a run may have for its results to count
+/// (docs/verification.md, "Energy balance").
+inline constexpr double balance_tolerance = 0.02;
 
 template <class T>
 using vec3 = Eigen::Matrix<T, 3, 1>;
@@ -246,6 +259,7 @@ public:
     const T h = T(0.5) * dt_;
     const double t_mid = time_ + 0.5 * double(dt_);
     evaluate_group_velocities(t_mid);
+    support_work(true);
     kick(h);
     impose();
     drift();
@@ -255,6 +269,7 @@ public:
     compute_forces();
     kick(h);
     impose();
+    support_work(false);
     time_ += double(dt_);
     ++steps_;
     if (checkpoint_every_ > 0 && steps_ % checkpoint_every_ == 0) {
@@ -533,19 +548,40 @@ private:
 
   static T sign(T v) { return v > T(0) ? T(1) : (v < T(0) ? T(-1) : T(0)); }
 
-  /// Overwrite the prescribed degrees of freedom.  The kinetic energy this
-  /// changes is the work of the supports: over a step the two resets undo the
-  /// kicks h F / m of the beams' force F, i.e. -F v dt, the support's force
-  /// times its displacement (plus the O(dt^2) kinetic energy of the kicks); an
-  /// impulsive start or a jump of v(t) is counted the same way.
+  /// Overwrite the prescribed degrees of freedom with the imposed velocities.
   void impose() {
     for (const auto& p : prescribed_) {
-      const T v = T(groups_[p.group].current[p.d]);
       T& slot = p.d < 3 ? velocity_[p.element][p.d] : omega_[p.element][p.d - 3];
-      const double m = p.d < 3 ? double(mass_[p.element]) : double(inertia_[p.element]);
-      external_work_ += 0.5 * m * (double(v) * double(v) - double(slot) * double(slot));
-      slot = v;
+      slot = T(groups_[p.group].current[p.d]);
     }
+  }
+
+  /// The supports' work, exact for the scheme.  A prescribed degree of freedom
+  /// of mass m moves at v_{n+1/2} over step n; at time t_n the support applies
+  /// R_n = m (v_{n+1/2} - v_{n-1/2}) / dt - F_n, F_n the beams' load on it, and
+  /// its work over a step is the trapezoid dt (R_n + R_{n+1}) v_{n+1/2} / 2,
+  /// the same rule by which the beams' work on the free elements enters the
+  /// velocity Verlet energy.  Booked per time level t_n as
+  ///   m (v_{n+1/2}^2 - v_{n-1/2}^2) / 2 - dt F_n v_{n+1/2} / 2  (start of step n)
+  ///   - dt F_n v_{n-1/2} / 2                                     (end of step n - 1)
+  /// so that between steps the work is complete up to the current time.  Not
+  /// the kinetic energy of the velocity resets, which also counts the kicks'
+  /// h^2 F^2 / (2 m) per reset and undercounts the supports' work
+  /// (docs/verification.md, "Energy balance").
+  void support_work(bool start) {
+    const double h = 0.5 * double(dt_);
+    double w = 0;
+    for (const auto& p : prescribed_) {
+      const double v = groups_[p.group].current[p.d];
+      const double F = p.d < 3 ? double(force_[p.element][p.d]) : double(torque_[p.element][p.d - 3]);
+      if (start) {
+        const double v_old = p.d < 3 ? double(velocity_[p.element][p.d]) : double(omega_[p.element][p.d - 3]);
+        const double m = p.d < 3 ? double(mass_[p.element]) : double(inertia_[p.element]);
+        w += 0.5 * m * (v * v - v_old * v_old);
+      }
+      w -= h * F * v;
+    }
+    external_work_ += w;
   }
 
   double kinetic_change(int i, const vec3<T>& v, const vec3<T>& w) const {

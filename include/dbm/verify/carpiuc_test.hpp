@@ -330,6 +330,10 @@ struct carpiuc_result {
   Eigen::Vector3d initiation = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   double initiation_distance = std::numeric_limits<double>::quiet_NaN();
   double initiation_time = -1;
+  /// Largest energy-balance error over the samples (lattice::energies::balance_error);
+  /// above lattice::balance_tolerance the run's results do not count.
+  double max_energy_error = 0;
+  bool balance_holds() const { return max_energy_error <= lattice::balance_tolerance; }
   std::vector<carpiuc_point> curve;
   std::vector<carpiuc_stage> stages;
   std::vector<Eigen::Vector3d> beam_midpoint;
@@ -536,6 +540,7 @@ carpiuc_result run_carpiuc(const carpiuc_options& o, const carpiuc_specimen& c, 
       }
     }
     p.energy = lat.energy();
+    r.max_energy_error = std::max(r.max_energy_error, p.energy.balance_error());
     r.peak_F_z = std::max(r.peak_F_z, p.F_z);
     r.min_F_z = std::min(r.min_F_z, p.F_z);
     r.peak_F_y = std::max(r.peak_F_y, std::abs(p.F_y));

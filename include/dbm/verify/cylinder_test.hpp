@@ -147,10 +147,12 @@ struct cylinder_test_result {
   bool completed = false;
   double reversal_strain = 0, reversal_stress = 0;
   slope_fit E_initial, E_unloading, E_compression;  ///< Fig. 13 stiffnesses (Pa)
-  /// Largest |kinetic + elastic + dissipated - work| / work over the run before
-  /// its end, with work = the area under the force-displacement curve: energy the
-  /// integration created or lost (a sign of a numerical instability when large).
+  /// Largest energy-balance error over the run's samples
+  /// (lattice::energies::balance_error: kinetic + elastic + dissipated +
+  /// damping against the supports' work): energy the run created or lost.  Above
+  /// lattice::balance_tolerance the run's results do not count.
   double max_energy_error = 0;
+  bool balance_holds() const { return max_energy_error <= lattice::balance_tolerance; }
   std::vector<curve_point> curve;
   std::vector<damage_snapshot> snapshots;
   /// Reference midpoint of every beam (for plots of the damage pattern).
@@ -298,7 +300,7 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
 
   std::size_t next_snapshot = 0;
   int leg = 0;
-  double last_u = 0, last_stress = 0, work = 0;  // work: area of force-displacement / section
+  double last_u = 0, last_stress = 0;
   while (lat.steps() < max_steps) {
     lat.run(every);
     curve_point p;
@@ -311,14 +313,9 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
     p.leg = leg;
     p.energy = lat.energy();
     const double dW = 0.5 * (p.stress + last_stress) * (p.displacement - last_u);
-    work += dW;
     if (leg == 0 && o.program != loading_program::compression) r.Gf += dW;
     last_u = p.displacement, last_stress = p.stress;
-    if (work > 0) {
-      const auto& e = p.energy;
-      const double stored = (e.kinetic + e.elastic + e.dissipated + e.damping - e.initial) / s.section_area;
-      r.max_energy_error = std::max(r.max_energy_error, std::abs(stored - work) / work);
-    }
+    r.max_energy_error = std::max(r.max_energy_error, p.energy.balance_error());
     if (!std::isfinite(p.stress))
       throw numerical_error("cylinder test: non-finite stress at step " + std::to_string(p.step), p.step, -1, -1);
     const bool new_peak = o.program == loading_program::compression ? -p.stress > r.peak_compressive_stress
