@@ -197,14 +197,20 @@ void history(dbm_fuzz::input& in, const pair<T>& rest, dbm::damaging_beam<T>& be
                      {"dissipated_I", beam.dissipated_I}, {"before", W_I},
                      {"dissipated_II", beam.dissipated_II}, {"before", W_II});
 
-    // A broken beam transmits no moment, and no force unless closed (compressed).
-    // Without the damage effect the state is not read: a flagged beam is elastic.
+    // A broken beam transmits no moment, and no force unless closed (compressed);
+    // with the default closure, one broken while closed (onset damage < 1)
+    // keeps its restore until it reopens.  Without the damage effect the state
+    // is not read: a flagged beam is elastic.
     const T L = (e2.position - e1.position).norm();
+    // Closed: L < L0 to the rounding of the chord (the kernel forms it from the
+    // positions in its own order, so at L = L0 it may see one ulp of closure).
+    const bool closed = L < rest.L0 * T(1 + 4 * dbm_fuzz::eps<T>());
+    const bool restoring = Model::onset_closure && closed && beam.onset.D < T(1);
     if (Model::damage && before.broken) {
-      DBM_FUZZ_REQUIRE(l.moment_1.isZero(0) && l.moment_2.isZero(0), {"|moment_1|", l.moment_1.norm()});
-      // Closed: L < L0 to the rounding of the chord (the kernel forms it from the
-      // positions in its own order, so at L = L0 it may see one ulp of closure).
-      if (!Model::closure || !(L < rest.L0 * T(1 + 4 * dbm_fuzz::eps<T>())))
+      if (!restoring)
+        DBM_FUZZ_REQUIRE(l.moment_1.isZero(0) && l.moment_2.isZero(0), {"|moment_1|", l.moment_1.norm()},
+                         {"onset D", beam.onset.D});
+      if (!Model::closure || !closed)
         DBM_FUZZ_REQUIRE(l.force_1.isZero(0) && l.force_2.isZero(0), {"|force_1|", l.force_1.norm()},
                          {"L", L}, {"L0", rest.L0});
     }
