@@ -45,10 +45,11 @@ int main(int argc, char** argv) {
     ex::summary sum;
     sum.set_options(opt);
     nlohmann::json per_size = nlohmann::json::array();
-    bool all_failed = true;
+    bool all_failed = true, all_balanced = true;
     long steps = 0;
     for (int n : sizes) {
       std::vector<double> peaks, gfs, walls;
+      double worst_balance = 0;
       for (int k = 0; k < seeds; ++k) {
         o.elements = n;
         o.seed = opt.seed + std::uint64_t(k);
@@ -66,6 +67,11 @@ int main(int argc, char** argv) {
                     r.steps, wall);
         std::fflush(stdout);
         all_failed = all_failed && r.completed;
+        worst_balance = std::max(worst_balance, r.max_energy_error);
+        all_balanced = all_balanced && r.balance_holds();
+        if (!r.balance_holds())
+          std::printf("  ENERGY BALANCE BROKEN in this run: largest error %.3g (tolerance %.2g): it does not count\n",
+                      r.max_energy_error, dbm::lattice::balance_tolerance);
         steps += r.steps;
         peaks.push_back(r.peak_stress), gfs.push_back(r.Gf), walls.push_back(wall);
       }
@@ -88,11 +94,12 @@ int main(int argc, char** argv) {
                           {"Gf_J_m2", {{"mean", mean(gfs)}, {"std", stdev(gfs)},
                                        {"min", *std::min_element(gfs.begin(), gfs.end())},
                                        {"max", *std::max_element(gfs.begin(), gfs.end())}}},
-                          {"wall_s_mean", mean(walls)}});
+                          {"wall_s_mean", mean(walls)}, {"max_energy_error", worst_balance}});
     }
     sum.set("elements", sizes).set("beams", nullptr).set("steps", steps).set("dt", nullptr);
     sum.set("speed_m_s", o.speed).set("E_mu_Pa", o.E_mu).set("r_mu", o.r_mu).set("G_f_I_J_m2", o.G_f);
     sum.set("eps_e_I", o.eps_e).set("alpha", o.alpha).set("sizes", per_size).set("all_failed", all_failed);
+    sum.set("energy_balance_holds", all_balanced);
     std::printf("wrote %s/convergence.csv and %s\n", opt.out.c_str(), sum.write(opt.out).c_str());
     return all_failed ? 0 : 2;
   } catch (const std::exception& e) {

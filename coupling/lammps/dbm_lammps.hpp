@@ -251,6 +251,10 @@ public:
       for (int k = 0; k < state_width; ++k) here[state_width * std::size_t(b) + k] = s[beam_constant_width + k];
     });
     MPI_Allreduce(here.data(), all.data(), int(all.size()), MPI_DOUBLE, MPI_SUM, comm_);
+    // The sum with the other ranks' zeros turns a -0.0 (an onset rotation, say)
+    // into +0.0; adding +0.0 does the same on one rank, so that the bytes
+    // compare across rank counts.
+    for (double& v : all) v += 0.0;
     return all;
   }
 

@@ -179,6 +179,8 @@ int run_reference(const settings& st) {
   nlohmann::json j = common_summary(st, p, lat.steps(), c);
   j["engine"] = "reference";
   j["ranks"] = 1;
+  // At the end only: sampling energy() would enter the timing of the loop.
+  j["energy_balance_error_at_end"] = lat.energy().balance_error();
   j["dt"] = double(lat.dt());
   j["broken_beams"] = lat.broken_count();
   j["wall_s"] = wall;

@@ -436,15 +436,20 @@ DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T
     out.s_t = omd;
     if constexpr (Model::onset_closure) {
       // Open (and finite): the onset state follows the beam, at no energy (the
-      // closure term is 0 for L >= L0); compressed, it stays frozen.
+      // closure term is 0 for L >= L0); compressed, it stays frozen.  A broken
+      // open beam has D_c = 1, which gives no transverse restore, so its
+      // rotations are not taken: its state stops changing once it is broken
+      // and open (a host may then skip it, as the LAMMPS coupling does for a
+      // partner beyond its ghosts).
       const T te = r.undamaged_energy.total();
       const bool open = (k.elongation >= T(0)) & (T(te - te) == T(0));
+      const bool follow = open & !broken;
       s.onset_D = select(open, T(T(1) - omd), s.onset_D);
-      s.onset_theta_y1 = select(open, k.theta_y1, s.onset_theta_y1);
-      s.onset_theta_z1 = select(open, k.theta_z1, s.onset_theta_z1);
-      s.onset_theta_y2 = select(open, k.theta_y2, s.onset_theta_y2);
-      s.onset_theta_z2 = select(open, k.theta_z2, s.onset_theta_z2);
-      s.onset_theta_t = select(open, k.theta_t, s.onset_theta_t);
+      s.onset_theta_y1 = select(follow, k.theta_y1, s.onset_theta_y1);
+      s.onset_theta_z1 = select(follow, k.theta_z1, s.onset_theta_z1);
+      s.onset_theta_y2 = select(follow, k.theta_y2, s.onset_theta_y2);
+      s.onset_theta_z2 = select(follow, k.theta_z2, s.onset_theta_z2);
+      s.onset_theta_t = select(follow, k.theta_t, s.onset_theta_t);
       const closure_terms<T> cl = closure_of<Model>(c, s, k, transverse);
       out.N_add = cl.normal_force;
       out.w_c = cl.transverse_factor;
