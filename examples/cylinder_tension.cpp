@@ -48,8 +48,15 @@ int run(const dbm::examples::common_options& opt, dbm::examples::cylinder_test_o
   files.flush();
   std::printf("%d beams raised to the snap-back bound; dt = %.4g s (%g dt_crit)\n", r.raised_beams, r.dt,
               o.dt_ratio);
-  std::printf("peak stress %.4g Pa at strain %.4g; G_f = %.4g J/m^2; %s after %ld steps (%d beams broken), "
-              "%.1f s\n", r.peak_stress, r.peak_strain, r.Gf, r.completed ? "complete failure" : "NOT failed",
+  // With the energy-consistent closure the lattice keeps a tail of about a
+  // fifth of the peak far past it (docs/verification.md): most runs end at
+  // --max-strain, and G_f is then the area up to there.
+  const double end_fraction = r.curve.empty() || r.peak_stress <= 0 ? 0 : r.curve.back().stress / r.peak_stress;
+  std::printf("peak stress %.4g Pa at strain %.4g; G_f = %.4g J/m^2 up to strain %.3g; %s after %ld steps (%d "
+              "beams broken), %.1f s\n", r.peak_stress, r.peak_strain, r.Gf,
+              r.curve.empty() ? 0.0 : r.curve.back().strain,
+              r.completed ? "complete failure" : ("stopped at the maximum strain, the stress at " +
+                                                  std::to_string(end_fraction) + " of the peak").c_str(),
               r.steps, r.curve.empty() ? 0 : r.curve.back().broken, r.wall_s);
   ex::set_cylinder_summary(sum, o, r);
   ex::set_lattice_summary(sum, s);

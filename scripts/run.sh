@@ -24,7 +24,7 @@ echo "== elastic calibration of r_mu and E_mu (paper 3.1, Table 3), 1700 element
 build/examples/calibrate --quick --out "$results/calibrate"
 
 echo
-echo "== cylinder in tension to failure (paper 3.2), quick size: 600 elements at 50 mm/s"
+echo "== cylinder in tension (paper 3.2), quick size: 600 elements at 50 mm/s, to its maximum strain"
 build/examples/cylinder_tension --quick --vtk-every 5000 --out "$results/cylinder_tension"
 /usr/bin/python3 scripts/plot_stress_strain.py "$results/cylinder_tension/stress_strain.csv" \
   "$results/cylinder_tension/stress_strain.png"
