@@ -50,8 +50,9 @@ T closure_stiffness(const T& D, const T& E0, const T& A_voronoi, const T& L0) {
 /// The closing depth delta_c of the ramp g, in units of the beam's delta_e,I:
 /// the default closure's, and that of effect::smooth_closure on the printed law.
 /// Why 10 (measured with the printed law's restore, whose moments are those
-/// from the rest state; the default's are those since contact onset, smaller): the restore's axial reaction D U_t / delta_c couples the beam's
-/// rotations to its length with a stiffness ~ D M / delta_c that grows with the
+/// from the rest state; the default's, since contact onset, are smaller): the
+/// restore's axial reaction D U_t / delta_c couples the beam's rotations to its
+/// length with a stiffness ~ D M / delta_c that grows with the
 /// moment; with delta_c = delta_e,I it outgrew the time step's bound once
 /// fragments rotated (the single-notch plate of paper 4, docs/model.md
 /// section 7); 5 was marginal, 10 and 20 ran clean.  For the paper's eps_e,I

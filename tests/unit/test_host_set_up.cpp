@@ -16,6 +16,7 @@
 #include "support.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <utility>
@@ -123,6 +124,11 @@ TEST_CASE_TEMPLATE("a step from non-finite element states leaves the whole beam 
     CHECK(batch.arr.broken[0] == before_arr[1]);
     CHECK(batch.arr.dissipated_I[0] == before_arr[2]);
     CHECK(batch.arr.dissipated_II[0] == before_arr[3]);
+    // Every field of the state, the closure's onset state included.
+    const dbm::beam_state<T> s_before = dbm::kernel_state(before), s_now = dbm::kernel_state(b);
+    const dbm::beam_state<T> s_arr = batch.arr.state(0);
+    CHECK(std::memcmp(&s_before, &s_now, sizeof s_now) == 0);
+    CHECK(std::memcmp(&s_before, &s_arr, sizeof s_arr) == 0);
   }
   // And the next finite step goes on from there.
   const auto further = at<T>(V<T>(x2.x() + T(4) * de, 0, 0));
