@@ -61,11 +61,17 @@ DBM_INLINE softening_terms<T> softening_of(const mixed_mode_state<T>& m) {
 /// R = 0 and both products are 0 (fraction 0, the beam is then far past its
 /// cut-off), never inf x 0; a huge excess / lambda gives exp(-inf) = 0.
 /// Below the elastic limit the fraction is exactly 1 (de~ N R may round below 1).
+/// N and P are first scaled by one power of two that brings N to [2, 4): exact,
+/// so lambda and every result keep their bits, but open N no longer overflows
+/// for a huge G~_f (float, G_f = 4e25 at an opening of 5e15: R was 0, and
+/// 1 - D = 0 for a beam far from its cut-off; fuzz/regressions/damage_law).
 /// (A bool beside a T in a returned struct kept it in memory, which stopped
 /// the beam loop's vectorisation: the flag is an out-parameter.)
 template <class T>
 DBM_INLINE T damage_law(const mixed_mode_state<T>& m, bool& cut) {
-  const softening_terms<T> s = softening_of(m);
+  const softening_terms<T> raw = softening_of(m);
+  const T sc = inverse_exponent_scale(T(T(0.5) * raw.N));
+  const softening_terms<T> s{T(raw.P * sc), T(raw.N * sc)};
   const T excess_raw = m.opening - m.elastic_limit;
   const T excess = select(excess_raw > T(0), excess_raw, T(0));
   cut = excess * s.P >= s.N * ln_100<T>();
