@@ -111,12 +111,9 @@ int run(const ex::common_options& opt, ex::carpiuc_options o, const ex::loading_
                                          {"time_s", r.initiation_time},
                                          {"distance_to_weak_corner_m", r.initiation_distance}});
   sum.set("stages", stages).set("run_wall_s", r.wall_s);
-  sum.set("max_energy_error", r.max_energy_error).set("energy_balance_holds", r.balance_holds());
-  if (!r.balance_holds())
-    std::printf("ENERGY BALANCE BROKEN: largest error %.3g of the supplied work (tolerance %.2g): these "
-                "results do not count\n", r.max_energy_error, dbm::lattice::balance_tolerance);
-  else
-    std::printf("energy balance holds: largest error %.3g of the supplied work\n", r.max_energy_error);
+  const bool balanced = ex::report_energy_balance(r.max_energy_error);
+  if (balanced) std::printf("energy balance holds: largest error %.3g of the supplied work\n", r.max_energy_error);
+  sum.set("max_energy_error", r.max_energy_error).set("energy_balance_holds", balanced);
   std::printf("wrote %s/forces.csv, damage_*.csv and %s\n", opt.out.c_str(), sum.write(opt.out).c_str());
   return 0;
 }

@@ -68,10 +68,7 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
         all_failed = all_failed && r.completed;
         worst_balance = std::max(worst_balance, r.max_energy_error);
-        all_balanced = all_balanced && r.balance_holds();
-        if (!r.balance_holds())
-          std::printf("  ENERGY BALANCE BROKEN in this run: largest error %.3g (tolerance %.2g): it does not count\n",
-                      r.max_energy_error, dbm::lattice::balance_tolerance);
+        all_balanced = ex::report_energy_balance(r.max_energy_error) && all_balanced;
         steps += r.steps;
         peaks.push_back(r.peak_stress), gfs.push_back(r.Gf), walls.push_back(wall);
       }

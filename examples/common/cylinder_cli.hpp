@@ -71,10 +71,7 @@ inline void set_cylinder_summary(summary& sum, const cylinder_test_options& o, c
   sum.set("peak_compressive_stress_Pa", r.peak_compressive_stress)
       .set("peak_compressive_strain", r.peak_compressive_strain);
   sum.set("Gf_J_m2", r.Gf).set("completed", r.completed).set("max_energy_error", r.max_energy_error);
-  sum.set("energy_balance_holds", r.balance_holds());
-  if (!r.balance_holds())
-    std::printf("ENERGY BALANCE BROKEN: largest error %.3g of the supplied work (tolerance %.2g): these "
-                "results do not count\n", r.max_energy_error, dbm::lattice::balance_tolerance);
+  sum.set("energy_balance_holds", report_energy_balance(r.max_energy_error));
   sum.set("run_wall_s", r.wall_s);
   if (!r.curve.empty()) {
     const auto& e = r.curve.back().energy;

@@ -12,6 +12,7 @@
 // no effect under "unused_options" in their summary.
 #pragma once
 
+#include <dbm/lattice/integrator.hpp>
 #include <dbm/lattice/output.hpp>
 
 #include <CLI/CLI.hpp>
@@ -53,6 +54,17 @@ struct common_options {
   std::string out;
   int vtk_every = 0;  ///< 0: no VTK series
 };
+
+/// Says on stdout when a run's energy balance broke (its largest error over the
+/// work supplied, lattice::energies::balance_error, above
+/// lattice::balance_tolerance): its results do not count.  Returns whether it held.
+inline bool report_energy_balance(double max_energy_error) {
+  const bool holds = lattice::balance_holds(max_energy_error);
+  if (!holds)
+    std::printf("ENERGY BALANCE BROKEN: largest error %.3g of the supplied work (tolerance %.2g): these "
+                "results do not count\n", max_energy_error, lattice::balance_tolerance);
+  return holds;
+}
 
 /// The number of threads a parallel region will use (1 without OpenMP).
 inline int threads_in_use() {

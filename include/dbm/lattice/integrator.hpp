@@ -99,6 +99,8 @@ struct energies {
 /// The largest energy-balance error a run may have for its results to count
 /// (docs/verification.md, "Energy balance").
 inline constexpr double balance_tolerance = 0.02;
+/// Whether a run whose largest balance error was max_energy_error counts.
+inline bool balance_holds(double max_energy_error) { return max_energy_error <= balance_tolerance; }
 
 template <class T>
 using vec3 = Eigen::Matrix<T, 3, 1>;
@@ -550,11 +552,11 @@ private:
 
   /// Overwrite the prescribed degrees of freedom with the imposed velocities.
   void impose() {
-    for (const auto& p : prescribed_) {
-      T& slot = p.d < 3 ? velocity_[p.element][p.d] : omega_[p.element][p.d - 3];
-      slot = T(groups_[p.group].current[p.d]);
-    }
+    for (const auto& p : prescribed_) velocity_of(p) = T(groups_[p.group].current[p.d]);
   }
+
+  /// A prescribed degree of freedom's velocity (or angular velocity) component.
+  T& velocity_of(const prescribed_dof& p) { return p.d < 3 ? velocity_[p.element][p.d] : omega_[p.element][p.d - 3]; }
 
   /// The supports' work, exact for the scheme.  A prescribed degree of freedom
   /// of mass m moves at v_{n+1/2} over step n; at time t_n the support applies
@@ -575,7 +577,7 @@ private:
       const double v = groups_[p.group].current[p.d];
       const double F = p.d < 3 ? double(force_[p.element][p.d]) : double(torque_[p.element][p.d - 3]);
       if (start) {
-        const double v_old = p.d < 3 ? double(velocity_[p.element][p.d]) : double(omega_[p.element][p.d - 3]);
+        const double v_old = double(velocity_of(p));
         const double m = p.d < 3 ? double(mass_[p.element]) : double(inertia_[p.element]);
         w += 0.5 * m * (v * v - v_old * v_old);
       }

@@ -333,7 +333,7 @@ struct carpiuc_result {
   /// Largest energy-balance error over the samples (lattice::energies::balance_error);
   /// above lattice::balance_tolerance the run's results do not count.
   double max_energy_error = 0;
-  bool balance_holds() const { return max_energy_error <= lattice::balance_tolerance; }
+  bool balance_holds() const { return lattice::balance_holds(max_energy_error); }
   std::vector<carpiuc_point> curve;
   std::vector<carpiuc_stage> stages;
   std::vector<Eigen::Vector3d> beam_midpoint;

@@ -152,7 +152,7 @@ struct cylinder_test_result {
   /// damping against the supports' work): energy the run created or lost.  Above
   /// lattice::balance_tolerance the run's results do not count.
   double max_energy_error = 0;
-  bool balance_holds() const { return max_energy_error <= lattice::balance_tolerance; }
+  bool balance_holds() const { return lattice::balance_holds(max_energy_error); }
   std::vector<curve_point> curve;
   std::vector<damage_snapshot> snapshots;
   /// Reference midpoint of every beam (for plots of the damage pattern).
