@@ -11,7 +11,7 @@
 #include <dbm/lattice/elastic.hpp>
 #include <dbm/lattice/specimen.hpp>
 
-#include "common/example_cli.hpp"
+#include "common/cylinder_cli.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(-0.99, 0.49));
   app.add_option("--nu-mu", nu_mu, "micro Poisson ratio of the beams (paper: 0.3)")
       ->capture_default_str()->check(CLI::Range(-0.99, 0.49));
+  dbm::examples::lattice_cli_options lattice;
+  dbm::examples::add_lattice_options(app, lattice);
   CLI11_PARSE(app, argc, argv);
   const int elements = opt.elements > 0 ? opt.elements : (opt.quick ? 1700 : 5700);
   if (opt.quick && opt.elements == 0) seeds = 1;
@@ -52,9 +54,8 @@ int main(int argc, char** argv) {
     int beams = 0, n_el = 0;
     for (int k = 0; k < seeds; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
-      dbm::lattice::specimen_options so;
-      so.seed = opt.seed + std::uint64_t(k);
-      so.elements = elements;
+      const dbm::lattice::specimen_options so =
+          dbm::examples::specimen_options_of(opt.seed + std::uint64_t(k), elements, 0.6, lattice);
       const auto s = dbm::lattice::build_specimen(dbm::lattice::cylinder{0.035, 0.070}, so);
       const auto c = dbm::lattice::calibrate_elastic(s, E_target, nu_target, nu_mu);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -80,6 +81,11 @@ int main(int argc, char** argv) {
       return std::sqrt(s2 / double(v.size() - 1));
     };
     sum.set("elements", n_el).set("beams", beams).set("steps", nullptr).set("dt", nullptr);
+    sum.set("lattice", lattice.lattice).set("drop_faces", lattice.drop_faces);
+    if (lattice.lattice == "packed")
+      sum.set("packing", nlohmann::json{{"solid_fraction", lattice.packing.solid_fraction},
+                                        {"radius_spread", lattice.packing.radius_spread},
+                                        {"contact_gap", lattice.packing.contact_gap}});
     sum.set("seeds", seeds).set("E_target_Pa", E_target).set("nu_target", nu_target).set("nu_mu", nu_mu);
     sum.set("E_mu_Pa", mean(E_mu)).set("r_mu", mean(r_mu)).set("E_macro_Pa", mean(E_M)).set("nu_macro", mean(nu_M));
     sum.set("E_mu_Pa_std", stdev(E_mu)).set("r_mu_std", stdev(r_mu));

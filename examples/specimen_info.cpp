@@ -7,23 +7,29 @@
 //
 //   specimen_info [--shape cylinder|prism|plate] [--elements N] [--seed S] [--r-mu R]
 //                 [--E-mu PA] [--nu-mu NU] [--Gf J/m2] [--eps-e E] [--alpha A]
-//                 [--drop-faces THETA] [--energy-scaling eq8|voronoi_face] [--vtk] [--out DIR]
+//                 [--lattice voronoi|packed] [--solid-fraction F] [--radius-spread S]
+//                 [--contact-gap G] [--drop-faces THETA] [--energy-scaling eq8|voronoi_face]
+//                 [--vtk] [--out DIR]
 //
 // Shapes: the cylinder of paper 3.2 (radius 35 mm, length 70 mm), a 70 mm cube,
 // the 200 x 200 x 50 mm plate of paper 4 with its single notch.  Writes
 // DIR/summary.json and DIR/beams.csv (one row per beam: its two element
 // centres, L0, r, A_voronoi, q, L0 / d, A_voronoi / mean face, and whether it
 // snaps back under each scaling), which scripts/plot_lattice_diagnostics.py plots.
+// --lattice packed builds the packed-sphere lattice (docs/lattice.md) and prints
+// its packing: solid fraction, sweeps, rattlers.
 //
 // Snap-back: a beam snaps back when its material G_f,I (the scaling's factor
 // times --Gf) is not above dbm::minimum_fracture_energy for that beam; the
 // integrator built here for dt_crit uses the chosen scaling with
-// snap_back_policy::raise_energy, and its count of raised beams is printed too.
+// snap_back_policy::raise_energy, and its count of raised beams is printed too,
+// with the mode I* energy the raise adds: sum over the raised beams of
+// A (G_f,I*(raised) - G_f,I*) over the sum of A G_f,I* of every beam.
 #include <dbm/lattice/integrator.hpp>
 #include <dbm/lattice/output.hpp>
 #include <dbm/lattice/specimen.hpp>
 
-#include "common/example_cli.hpp"
+#include "common/cylinder_cli.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -49,7 +55,8 @@ int main(int argc, char** argv) {
   dbm::examples::common_options opt;
   dbm::examples::add_common_options(app, opt, "results/specimen", "1700 elements");
   std::string shape = "cylinder", scaling = "eq8";
-  double r_mu = 0.6, E_mu = 100e9, nu_mu = 0.3, G_f = 50, eps_e = 8e-5, alpha = 8, drop = 0;
+  double r_mu = 0.6, E_mu = 100e9, nu_mu = 0.3, G_f = 50, eps_e = 8e-5, alpha = 8;
+  dbm::examples::lattice_cli_options lattice;
   bool vtk = false;
   app.add_option("--shape", shape, "cylinder, prism or plate")
       ->capture_default_str()->check(CLI::IsMember({"cylinder", "prism", "plate"}));
@@ -62,8 +69,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--eps-e", eps_e, "eps_e,I (snap-back count)")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--alpha", alpha, "alpha (snap-back count)")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--drop-faces", drop, "no beam on faces below THETA x the mean face, THETA in [0, 1)")
-      ->capture_default_str();
+  dbm::examples::add_lattice_options(app, lattice);
   app.add_option("--energy-scaling", scaling, "G_f,I* scaling: eq8 (paper) or voronoi_face")
       ->capture_default_str()->check(CLI::IsMember({"eq8", "voronoi_face"}));
   app.add_flag("--vtk", vtk, "write DIR/specimen_elements.vtp and DIR/specimen_beams.vtp");
@@ -71,11 +77,9 @@ int main(int argc, char** argv) {
   try {
     dbm::examples::summary sum;
     sum.set_options(opt);
-    lt::specimen_options so;
-    so.seed = opt.seed;
-    so.elements = opt.elements > 0 ? opt.elements : (opt.quick ? 1700 : 5700);
-    so.r_mu = r_mu;
-    so.drop_faces = drop;
+    const double drop = lattice.drop_faces;
+    lt::specimen_options so = dbm::examples::specimen_options_of(
+        opt.seed, opt.elements > 0 ? opt.elements : (opt.quick ? 1700 : 5700), r_mu, lattice);
     so.fracture_energy = scaling == "eq8" ? lt::energy_scaling::eq8 : lt::energy_scaling::voronoi_face;
     const auto t0 = std::chrono::steady_clock::now();
     const auto s = shape == "cylinder" ? lt::build_specimen(lt::cylinder{0.035, 0.070}, so)
@@ -93,6 +97,7 @@ int main(int argc, char** argv) {
     // Snap-back under each scaling: the integrator's own test (raise_energy).
     const auto params = dbm::make_damage_parameters(G_f, eps_e, alpha);
     int snaps[2] = {0, 0};
+    double raised_energy = 0, mode_I_energy = 0;  // A (G_raised - G), A G over the beams, chosen scaling
     std::vector<unsigned char> snap_eq8(s.beams.size()), snap_vf(s.beams.size());
     for (std::size_t k = 0; k < s.beams.size(); ++k) {
       const auto& b = s.beams[k];
@@ -103,6 +108,10 @@ int main(int argc, char** argv) {
       snap_vf[k] = !(G_f * lt::fracture_energy_factor(b, lt::energy_scaling::voronoi_face) > G_min);
       snaps[0] += snap_eq8[k];
       snaps[1] += snap_vf[k];
+      const double G_beam = G_f * lt::fracture_energy_factor(b, so.fracture_energy);
+      const double A = dbm::detail::circular_section(b.radius).A, q = A / b.A_voronoi;
+      mode_I_energy += A * q * G_beam;
+      if (!(G_beam > G_min)) raised_energy += A * q * (1.01 * G_min - G_beam);
     }
 
     // The critical time step of the elastic lattice (the damage law does not change it).
@@ -140,6 +149,13 @@ int main(int argc, char** argv) {
     std::printf("snap-back (E_mu %.4g Pa, nu %.3g, G_f,I %g, eps_e,I %g, alpha %g, r_mu %g): %d beams with eq8, "
                 "%d with voronoi_face; the integrator raised %d (%s)\n",
                 E_mu, nu_mu, G_f, eps_e, alpha, r_mu, snaps[0], snaps[1], lat.raised_beams(), scaling.c_str());
+    std::printf("the raise adds %.4g of the lattice's mode I* fracture energy (sum of A G_f,I*)\n",
+                raised_energy / mode_I_energy);
+    if (s.lattice == lt::lattice_kind::packed_spheres)
+      std::printf("packed spheres: solid fraction %.4g (interior %.4g), %d sweeps, %d rattlers bonded to a "
+                  "neighbour, %d contacts without a face\n",
+                  s.solid_fraction, s.bulk_solid_fraction, s.packing_iterations, s.rattlers,
+                  s.contacts_without_face);
     std::printf("dt_crit = %.4g s for E_mu = %.4g Pa, density 2400 kg/m^3\n", double(lat.dt_crit()), E_mu);
 
     sum.set("elements", s.element_count()).set("beams", s.beam_count()).set("steps", nullptr);
@@ -148,7 +164,8 @@ int main(int argc, char** argv) {
     sum.set("A_voronoi_mean_m2", a_mean).set("A_voronoi_min_m2", a_min).set("A_voronoi_max_m2", a_max);
     sum.set("build_s", build_s).set("r_mu", r_mu).set("E_mu_Pa", E_mu).set("nu_mu", nu_mu);
     sum.set("G_f_I_J_m2", G_f).set("eps_e_I", eps_e).set("alpha", alpha);
-    sum.set("drop_faces", drop).set("dropped_faces", s.dropped_faces).set("energy_scaling", scaling);
+    dbm::examples::set_lattice_summary(sum, s);
+    sum.set("energy_scaling", scaling);
     nlohmann::json small = nlohmann::json::array(), large = nlohmann::json::array(),
                    planes = nlohmann::json::array();
     for (const auto& f : g.small) small.push_back({{"fraction", f.fraction}, {"count", f.count}, {"share", f.share}});
@@ -167,7 +184,8 @@ int main(int argc, char** argv) {
                            {"L0_over_d", to_json(g.length_ratio)}, {"face_over_mean", to_json(g.face_ratio)},
                            {"faces_below", small}, {"q_above", large}, {"planes", planes}});
     sum.set("snap_back", nlohmann::json{{"eq8", snaps[0]}, {"voronoi_face", snaps[1]},
-                                        {"raised_by_integrator", lat.raised_beams()}});
+                                        {"raised_by_integrator", lat.raised_beams()},
+                                        {"raised_energy_share", raised_energy / mode_I_energy}});
 
     std::filesystem::create_directories(opt.out);
     {

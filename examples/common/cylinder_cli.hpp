@@ -28,15 +28,40 @@ inline void add_cylinder_options(CLI::App& app, cylinder_test_options& o) {
       ->capture_default_str()->check(CLI::Range(0.5, 10.0));
 }
 
-/// Options of the Voronoi lattice beyond cylinder_test_options (dbm/lattice/specimen.hpp).
+/// The lattice's options beyond cylinder_test_options (dbm/lattice/specimen.hpp):
+/// which builder, and its options.
 struct lattice_cli_options {
+  std::string lattice = "voronoi";  ///< voronoi or packed
   double drop_faces = 0;  ///< no beam on faces below this fraction of the mean face, in [0, 1)
+  lattice::packing_options packing;
 };
 
 inline void add_lattice_options(CLI::App& app, lattice_cli_options& l) {
+  app.add_option("--lattice", l.lattice,
+                 "voronoi (RSA points, a beam per Voronoi face) or packed (packed spheres, a beam per contact)")
+      ->capture_default_str()->check(CLI::IsMember({"voronoi", "packed"}));
   app.add_option("--drop-faces", l.drop_faces,
-                 "no beam on Voronoi faces below THETA x the mean face, THETA in [0, 1) (0: every face)")
+                 "no beam on faces below THETA x the mean face, THETA in [0, 1) (0: every face)")
       ->capture_default_str();
+  app.add_option("--solid-fraction", l.packing.solid_fraction, "packed: target solid fraction, walls included")
+      ->capture_default_str();
+  app.add_option("--radius-spread", l.packing.radius_spread, "packed: radii uniform in [1 - S, 1 + S] x the mean")
+      ->capture_default_str();
+  app.add_option("--contact-gap", l.packing.contact_gap, "packed: bond pairs whose gap is <= this x the mean radius")
+      ->capture_default_str();
+}
+
+/// The builder's options for a seed, an element count and r_mu with the lattice options.
+inline lattice::specimen_options specimen_options_of(std::uint64_t seed, int elements, double r_mu,
+                                                     const lattice_cli_options& l) {
+  lattice::specimen_options so;
+  so.seed = seed;
+  so.elements = elements;
+  so.r_mu = r_mu;
+  so.lattice = l.lattice == "packed" ? lattice::lattice_kind::packed_spheres : lattice::lattice_kind::voronoi;
+  so.drop_faces = l.drop_faces;
+  so.packing = l.packing;
+  return so;
 }
 
 // build_cylinder(o) of the harness beside the overload below (a using-directive
@@ -45,18 +70,21 @@ using verify::build_cylinder;
 
 /// The specimen of a test (build_cylinder) with the lattice options.
 inline lattice::specimen build_cylinder(const cylinder_test_options& o, const lattice_cli_options& l) {
-  lattice::specimen_options so;
-  so.seed = o.seed;
-  so.elements = o.elements;
-  so.r_mu = o.r_mu;
-  so.drop_faces = l.drop_faces;
-  return lattice::build_specimen(lattice::cylinder{o.radius, o.length}, so);
+  return lattice::build_specimen(lattice::cylinder{o.radius, o.length},
+                                 specimen_options_of(o.seed, o.elements, o.r_mu, l));
 }
 
 /// What the lattice options made of the specimen, in summary.json.
 inline void set_lattice_summary(summary& sum, const lattice::specimen& s) {
+  sum.set("lattice", lattice::to_string(s.lattice));
   sum.set("drop_faces", s.drop_faces).set("dropped_faces", s.dropped_faces);
   sum.set("mean_face_m2", s.mean_face).set("energy_scaling", lattice::to_string(s.fracture_energy));
+  if (s.lattice == lattice::lattice_kind::packed_spheres)
+    sum.set("packing", nlohmann::json{{"solid_fraction", s.solid_fraction},
+                                      {"bulk_solid_fraction", s.bulk_solid_fraction},
+                                      {"sweeps", s.packing_iterations},
+                                      {"rattlers_bonded", s.rattlers},
+                                      {"contacts_without_face", s.contacts_without_face}});
 }
 
 /// What every cylinder test records in summary.json.

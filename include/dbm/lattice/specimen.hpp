@@ -109,6 +109,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <sstream>
@@ -160,11 +161,50 @@ inline const char* to_string(energy_scaling e) {
   return e == energy_scaling::eq8 ? "eq8" : "voronoi_face";
 }
 
+/// Which lattice the builder makes of a shape.
+enum class lattice_kind {
+  /// Random sequential addition with a minimum distance, one beam per Voronoi face
+  /// (the default; every Voronoi neighbour is bonded, coordination about 14).
+  voronoi,
+  /// Polydisperse spheres packed to a solid fraction, one beam per pair in contact
+  /// (GranOO's kind of domain, coordination about 6), A_voronoi from the radical
+  /// (Laguerre) tessellation of the spheres. 3D shapes only.
+  packed_spheres
+};
+
+inline const char* to_string(lattice_kind k) {
+  return k == lattice_kind::voronoi ? "voronoi" : "packed_spheres";
+}
+
+/// The packed-sphere lattice's options (lattice_kind::packed_spheres).
+struct packing_options {
+  /// Target solid fraction: the spheres' volume over the shape's (walls' layer
+  /// included), in (0, 0.66]. The packing stops as soon as no two spheres overlap
+  /// at this fraction. 0.58 builds the cylinder of paper 3.2 from 1700 elements
+  /// up (0.6 only from about 5700: the looser layer along the walls is a larger
+  /// share of a coarse lattice); the interior is then denser
+  /// (specimen::bulk_solid_fraction).
+  double solid_fraction = 0.58;
+  /// Radii drawn uniformly in [1 - spread, 1 + spread] x the mean, spread in [0, 0.9].
+  double radius_spread = 0.25;
+  /// Two spheres are in contact (and bonded) when their gap is at most
+  /// contact_gap x the mean sphere radius, in [0, 1]. 0.1 gives a mean coordination
+  /// of about 6.2-6.3 with the other defaults (GranOO's domains: 6 to 6.5).
+  double contact_gap = 0.1;
+  /// Overlap-removal sweeps before the packing gives up (and says the fraction it reached).
+  int max_iterations = 20000;
+};
+
 struct specimen_options {
   std::uint64_t seed = 1;
+  /// The kind of lattice: Voronoi (default) or packed spheres.
+  lattice_kind lattice = lattice_kind::voronoi;
+  /// The packed-sphere lattice's options (ignored by the Voronoi lattice).
+  packing_options packing;
   /// Target element count, placed exactly (or the build fails).
   int elements = 5700;
-  /// Minimum distance = factor * (V / N)^(1/3) in 3D, factor * (A / N)^(1/2) in 2D.
+  /// Minimum distance = factor * (V / N)^(1/3) in 3D, factor * (A / N)^(1/2) in 2D
+  /// (Voronoi lattice).
   double min_distance_factor = 0.7;
   /// Beam radius = r_mu * mean(R_i, R_j) (paper Table 3).
   double r_mu = 0.6;
@@ -199,7 +239,20 @@ struct specimen {
   /// Cylinder: pi R^2 (normal to z); prism: lx * ly; plate: thickness * width (normal
   /// to z, notches not subtracted).
   double section_area = 0;
+  /// No two element centres are closer: the Voronoi lattice's RSA distance d, the
+  /// packed spheres' closest pair of centres. The end groups and L0 / d use it.
   double min_distance = 0;
+  lattice_kind lattice = lattice_kind::voronoi;  ///< the option it was built with
+  /// Packed spheres: the solid fraction reached (spheres' volume / shape's), the
+  /// overlap-removal sweeps it took, the spheres with no contact that were bonded
+  /// to their nearest Laguerre neighbour instead, and the pairs within the contact
+  /// gap that share no Laguerre face (not bonded). Zero for the Voronoi lattice.
+  double solid_fraction = 0;
+  /// Packed spheres: the solid fraction of the interior, the spheres whose centres
+  /// are at least 3 mean radii from every wall over that region's volume (the
+  /// walls' layer is looser).
+  double bulk_solid_fraction = 0;
+  int packing_iterations = 0, rattlers = 0, contacts_without_face = 0;
   /// Mean A_voronoi over every face shared by two elements (beams of dropped faces
   /// included; 0 when the specimen was not built here).
   double mean_face = 0;
@@ -443,6 +496,185 @@ inline point_set place_points(const region& r, const specimen_options& o, double
   return s;
 }
 
+// ---- packed spheres (lattice_kind::packed_spheres) ------------------------------
+
+/// The centres of a list of spheres in uniform cells at least `cell` wide, each
+/// rebuilt from scratch (counting sort): the spheres within `cell` of one are in
+/// the 27 cells around its own.
+class sphere_cells {
+public:
+  sphere_cells(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double cell) : lo_(lo) {
+    for (int k = 0; k < 3; ++k) {
+      const double e = hi[k] - lo[k];
+      n_[k] = std::max(1, static_cast<int>(std::floor(e / cell)));
+      inv_[k] = static_cast<double>(n_[k]) / e;
+    }
+    start_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2] + 1, 0);
+  }
+
+  void fill(const std::vector<Eigen::Vector3d>& x) {
+    cell_of_.resize(x.size());
+    std::fill(start_.begin(), start_.end(), 0);
+    for (std::size_t i = 0; i < x.size(); ++i) ++start_[(cell_of_[i] = index(x[i])) + 1];
+    for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    item_.resize(x.size());
+    std::vector<int> at(start_.begin(), start_.end() - 1);
+    for (std::size_t i = 0; i < x.size(); ++i) item_[static_cast<std::size_t>(at[cell_of_[i]]++)] = static_cast<int>(i);
+  }
+
+  /// f(i, j) for every pair i < j in neighbouring cells, i ascending.
+  template <class F>
+  void for_each_pair(const std::vector<Eigen::Vector3d>& x, F&& f) const {
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const std::size_t c = cell_of_[i];
+      const int ci = static_cast<int>(c / (static_cast<std::size_t>(n_[1]) * n_[2]));
+      const int cj = static_cast<int>((c / n_[2]) % n_[1]), ck = static_cast<int>(c % n_[2]);
+      for (int a = std::max(0, ci - 1); a <= std::min(n_[0] - 1, ci + 1); ++a)
+        for (int b = std::max(0, cj - 1); b <= std::min(n_[1] - 1, cj + 1); ++b)
+          for (int e = std::max(0, ck - 1); e <= std::min(n_[2] - 1, ck + 1); ++e) {
+            const std::size_t h = (static_cast<std::size_t>(a) * n_[1] + b) * n_[2] + e;
+            for (int q = start_[h]; q < start_[h + 1]; ++q) {
+              const int j = item_[static_cast<std::size_t>(q)];
+              if (j > static_cast<int>(i)) f(static_cast<int>(i), j);
+            }
+          }
+    }
+  }
+
+private:
+  std::size_t index(const Eigen::Vector3d& p) const {
+    int c[3];
+    for (int k = 0; k < 3; ++k)
+      c[k] = std::clamp(static_cast<int>(std::floor((p[k] - lo_[k]) * inv_[k])), 0, n_[k] - 1);
+    return (static_cast<std::size_t>(c[0]) * n_[1] + c[1]) * n_[2] + c[2];
+  }
+  Eigen::Vector3d lo_;
+  int n_[3];
+  double inv_[3];
+  std::vector<int> start_, item_;
+  std::vector<std::size_t> cell_of_;
+};
+
+/// Moves a sphere of radius rad with centre p inside the shape (cylinder or prism).
+inline void keep_inside(const region& r, double rad, Eigen::Vector3d& p) {
+  if (r.shape == specimen::kind::cylinder) {
+    const double reach = r.radius - rad, rho2 = p.x() * p.x() + p.y() * p.y();
+    if (rho2 > reach * reach) {
+      const double f = reach / std::sqrt(rho2);
+      p.x() *= f;
+      p.y() *= f;
+    }
+    p.z() = std::clamp(p.z(), r.lo.z() + rad, r.hi.z() - rad);
+    return;
+  }
+  for (int k = 0; k < 3; ++k) p[k] = std::clamp(p[k], r.lo[k] + rad, r.hi[k] - rad);
+}
+
+struct sphere_packing {
+  std::vector<Eigen::Vector3d> centre;
+  std::vector<double> radius;
+  double fraction = 0;  ///< the spheres' volume over the shape's
+  int iterations = 0;
+};
+
+/// Polydisperse spheres packed without overlap to a solid fraction phi in the
+/// shape, by iterative overlap removal, a simplified form of the force-biased
+/// algorithm (Moscinski, Bargiel, Rycerz, Jacobs, Molecular Simulation 3 (1989)
+/// 201-212; Bargiel, Moscinski, Comput. Phys. Commun. 64 (1991) 183-192):
+/// the centres are drawn uniformly in the shape and the relative radii rho_i
+/// uniformly in [1 - spread, 1 + spread]; the radius scale s_phi gives the target
+/// fraction, and every sweep computes, for each pair overlapping at a larger
+/// "outer" scale s_out (10% above s_phi at first, decaying to 0.1% above), the overlap, and moves the two centres
+/// apart along their line by it, shared in inverse proportion to the spheres'
+/// volumes (Jacobi: all moves from the same positions), then puts every sphere of
+/// radius s_out rho_i back inside the shape. The "inner" scale s_in, the largest
+/// at which no two spheres overlap, grows as the overlaps heal; the packing stops
+/// at the first sweep that finds s_in >= s_phi: the spheres of radius s_phi rho_i
+/// then neither overlap nor leave the shape. Arithmetic: +, -, *, /, sqrt only
+/// (the builder's reproducibility rule). Past max_iterations the build fails,
+/// naming the fraction reached (that of s_in).
+inline sphere_packing pack_spheres(const region& r, const specimen_options& o) {
+  const int n = o.elements;
+  const packing_options& po = o.packing;
+  const double pi = dbm::detail::pi<double>();
+  unit_random u(o.seed);
+  sphere_packing p;
+  p.centre.resize(static_cast<std::size_t>(n));
+  p.radius.resize(static_cast<std::size_t>(n));
+  std::vector<double> rho(static_cast<std::size_t>(n)), weight(static_cast<std::size_t>(n));
+  double rho3 = 0, rho_max = 0;
+  for (std::size_t i = 0; i < rho.size(); ++i) {
+    p.centre[i] = r.sample(u);
+    rho[i] = 1 - po.radius_spread + 2 * po.radius_spread * u();
+    rho3 += rho[i] * rho[i] * rho[i];
+    weight[i] = rho[i] * rho[i] * rho[i];
+    rho_max = std::max(rho_max, rho[i]);
+  }
+  const double s_phi = cube_root(po.solid_fraction * r.measure / (4.0 / 3.0 * pi * rho3));
+  // The outer scale's excess over s_phi decays from 10% to 0.1% by 0.5% per sweep:
+  // large early moves rearrange the random start, and near the end the gaps left
+  // at s_out are small enough for the contacts of the gap tolerance.
+  const double excess_start = 0.1, excess_end = 0.001, decay = 0.995;
+  double excess = excess_start - excess_end;
+  const double s_max = (1 + excess_start) * s_phi;
+  if (!(2 * s_max * rho_max < r.smallest)) {
+    std::ostringstream why;
+    why << "gives the largest sphere a diameter " << format_number(2 * s_max * rho_max)
+        << " m, not below the shape's smallest dimension " << format_number(r.smallest)
+        << ": use more elements or a lower solid fraction";
+    throw parameter_error("elements", n, "enough elements for the spheres to fit", why.str());
+  }
+  double s_out = s_max;
+  for (std::size_t i = 0; i < rho.size(); ++i) keep_inside(r, s_out * rho[i], p.centre[i]);
+  sphere_cells cells(r.lo, r.hi, 2 * s_max * rho_max);
+  std::vector<Eigen::Vector3d> move(static_cast<std::size_t>(n));
+  double best = 0;
+  for (int it = 0;; ++it, excess *= decay) {
+    s_out = s_phi * (1 + excess_end + excess);
+    cells.fill(p.centre);
+    std::fill(move.begin(), move.end(), Eigen::Vector3d::Zero());
+    double s_in = s_out;
+    cells.for_each_pair(p.centre, [&](int i, int j) {
+      const std::size_t a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
+      const Eigen::Vector3d dx = p.centre[b] - p.centre[a];
+      const double sum = rho[a] + rho[b], reach = s_out * sum, d2 = dx.squaredNorm();
+      if (!(d2 < reach * reach)) return;
+      const double dist = std::sqrt(d2);
+      s_in = std::min(s_in, dist / sum);
+      // Coincident centres (probability 0, but finite): part along the index's axis.
+      const Eigen::Vector3d e = dist > 0 ? Eigen::Vector3d(dx / dist) : Eigen::Vector3d::Unit(i % 3);
+      const double overlap = reach - dist, share = weight[b] / (weight[a] + weight[b]);
+      move[a] -= (overlap * share) * e;
+      move[b] += (overlap * (1 - share)) * e;
+    });
+    best = std::max(best, s_in);
+    if (s_in >= s_phi) {
+      p.iterations = it;
+      break;
+    }
+    if (it >= po.max_iterations) {
+      const double reached = po.solid_fraction * (best / s_phi) * (best / s_phi) * (best / s_phi);
+      std::ostringstream why;
+      why << "is not reached after " << po.max_iterations << " sweeps (" << n << " spheres, radius spread "
+          << format_number(po.radius_spread) << ", seed " << o.seed << "): the fraction reached without overlap is "
+          << format_number(reached) << "; lower it or allow more sweeps (packing.max_iterations)";
+      throw parameter_error("packing.solid_fraction", po.solid_fraction, "a fraction the packing reaches",
+                            why.str());
+    }
+    for (std::size_t i = 0; i < rho.size(); ++i) {
+      p.centre[i] += move[i];
+      keep_inside(r, s_out * rho[i], p.centre[i]);
+    }
+  }
+  double volume = 0;
+  for (std::size_t i = 0; i < rho.size(); ++i) {
+    p.radius[i] = s_phi * rho[i];
+    volume += 4.0 / 3.0 * pi * p.radius[i] * p.radius[i] * p.radius[i];
+  }
+  p.fraction = volume / r.measure;
+  return p;
+}
+
 /// The 21 low bits of x spread to every third bit.
 inline std::uint64_t spread_bits_3(std::uint64_t x) {
   x &= 0x1fffffULL;
@@ -485,39 +717,13 @@ struct half_face {
   double area;
 };
 
-/// Cells of the material points (ids 0..n-1) among all points (voids n..), in the
-/// scaled coordinates of voro++: volumes and faces between two material points.
-inline void voronoi_cells(const region& r, const std::vector<Eigen::Vector3d>& material,
-                          const std::vector<Eigen::Vector3d>& voids, double d,
-                          std::vector<double>& volume, std::vector<half_face>& faces) {
-  const int n = static_cast<int>(material.size());
-  const int total = n + static_cast<int>(voids.size());
-  const Eigen::Vector3d ext = (r.hi - r.lo) / d;
-  // Blocks of about voro::optimal_particles points each.
-  int nb[3] = {1, 1, 1};
-  if (r.dim == 3) {
-    const double s = cube_root(ext.prod() * voro::optimal_particles / total);
-    for (int k = 0; k < 3; ++k) nb[k] = std::max(1, static_cast<int>(std::lround(ext[k] / s)));
-  } else {
-    const double s = std::sqrt(ext.y() * ext.z() * voro::optimal_particles / total);
-    for (int k = 1; k < 3; ++k) nb[k] = std::max(1, static_cast<int>(std::lround(ext[k] / s)));
-  }
-  voro::container con(0, ext.x(), 0, ext.y(), 0, ext.z(), nb[0], nb[1], nb[2], false, false, false,
-                      8);
-  const auto scaled = [&](const Eigen::Vector3d& p) {
-    Eigen::Vector3d q = (p - r.lo) / d;
-    for (int k = 0; k < 3; ++k)  // voro++ drops a point on the upper face
-      if (!(q[k] < ext[k])) q[k] = std::nextafter(ext[k], 0.0);
-    return q;
-  };
-  for (int k = 0; k < total; ++k) {
-    const Eigen::Vector3d q =
-        scaled(k < n ? material[static_cast<std::size_t>(k)] : voids[static_cast<std::size_t>(k - n)]);
-    con.put(k, q.x(), q.y(), q.z());
-  }
-  if (con.total_particles() != total)
-    throw std::logic_error("dbm: voro++ did not store every point of the specimen");
-
+/// The cells of the material points (ids 0..n-1) of a filled voro++ container
+/// (plain or radical), clipped by the cylinder's 1024-gon where the shape is one:
+/// volumes and the faces between two material points, in the scaled coordinates
+/// (x 1/d) of the container.
+template <class Container>
+void cells_of(const region& r, Container& con, int n, double d, std::vector<double>& volume,
+              std::vector<half_face>& faces) {
   // Cylinder: the faces of the circumscribed regular 1024-gon, centre c, apothem R/d.
   const int sides = 1024;
   const double pi = dbm::detail::pi<double>();
@@ -589,6 +795,60 @@ inline void voronoi_cells(const region& r, const std::vector<Eigen::Vector3d>& m
       throw std::logic_error("dbm: voro++ computed no cell for element " + std::to_string(k));
 }
 
+/// Cells of the material points (ids 0..n-1) among all points (voids n..), in the
+/// scaled coordinates of voro++: volumes and faces between two material points.
+/// With radii (packed spheres), the radical (Laguerre) tessellation of the
+/// spheres (voro++'s container_poly): the plane between two cells is where the
+/// powers |x - c|^2 - R^2 are equal, and a sphere that overlaps no other lies in
+/// its own cell, so two touching spheres share a face through their contact.
+inline void voronoi_cells(const region& r, const std::vector<Eigen::Vector3d>& material,
+                          const std::vector<Eigen::Vector3d>& voids, double d,
+                          std::vector<double>& volume, std::vector<half_face>& faces,
+                          const std::vector<double>* radii = nullptr) {
+  const int n = static_cast<int>(material.size());
+  const int total = n + static_cast<int>(voids.size());
+  const Eigen::Vector3d ext = (r.hi - r.lo) / d;
+  // Blocks of about voro::optimal_particles points each.
+  int nb[3] = {1, 1, 1};
+  if (r.dim == 3) {
+    const double s = cube_root(ext.prod() * voro::optimal_particles / total);
+    for (int k = 0; k < 3; ++k) nb[k] = std::max(1, static_cast<int>(std::lround(ext[k] / s)));
+  } else {
+    const double s = std::sqrt(ext.y() * ext.z() * voro::optimal_particles / total);
+    for (int k = 1; k < 3; ++k) nb[k] = std::max(1, static_cast<int>(std::lround(ext[k] / s)));
+  }
+  const auto scaled = [&](const Eigen::Vector3d& p) {
+    Eigen::Vector3d q = (p - r.lo) / d;
+    for (int k = 0; k < 3; ++k)  // voro++ drops a point on the upper face
+      if (!(q[k] < ext[k])) q[k] = std::nextafter(ext[k], 0.0);
+    return q;
+  };
+  const auto point = [&](int k) -> const Eigen::Vector3d& {
+    return k < n ? material[static_cast<std::size_t>(k)] : voids[static_cast<std::size_t>(k - n)];
+  };
+  if (radii) {
+    voro::container_poly con(0, ext.x(), 0, ext.y(), 0, ext.z(), nb[0], nb[1], nb[2], false, false,
+                             false, 8);
+    for (int k = 0; k < total; ++k) {
+      const Eigen::Vector3d q = scaled(point(k));
+      con.put(k, q.x(), q.y(), q.z(), k < n ? (*radii)[static_cast<std::size_t>(k)] / d : 0.0);
+    }
+    if (con.total_particles() != total)
+      throw std::logic_error("dbm: voro++ did not store every point of the specimen");
+    cells_of(r, con, n, d, volume, faces);
+    return;
+  }
+  voro::container con(0, ext.x(), 0, ext.y(), 0, ext.z(), nb[0], nb[1], nb[2], false, false, false,
+                      8);
+  for (int k = 0; k < total; ++k) {
+    const Eigen::Vector3d q = scaled(point(k));
+    con.put(k, q.x(), q.y(), q.z());
+  }
+  if (con.total_particles() != total)
+    throw std::logic_error("dbm: voro++ did not store every point of the specimen");
+  cells_of(r, con, n, d, volume, faces);
+}
+
 inline void validate_options(const specimen_options& o) {
   if (o.elements < 2)
     throw parameter_error("elements", o.elements, "an integer >= 2", "is too few for a lattice");
@@ -598,9 +858,235 @@ inline void validate_options(const specimen_options& o) {
   if (!(o.drop_faces >= 0 && o.drop_faces < 1))
     throw parameter_error("drop_faces", o.drop_faces, "[0, 1)",
                           "is not a fraction of the mean Voronoi face below 1");
+  if (o.lattice != lattice_kind::voronoi && o.lattice != lattice_kind::packed_spheres)
+    throw parameter_error("lattice", static_cast<double>(static_cast<int>(o.lattice)),
+                          "lattice_kind::voronoi or lattice_kind::packed_spheres");
+  const packing_options& p = o.packing;
+  if (!(p.solid_fraction > 0 && p.solid_fraction <= 0.66))
+    throw parameter_error("packing.solid_fraction", p.solid_fraction, "(0, 0.66]",
+                          "is not a fraction a random packing of spheres reaches (random close packing: about 0.64)");
+  if (!(p.radius_spread >= 0 && p.radius_spread <= 0.9))
+    throw parameter_error("packing.radius_spread", p.radius_spread, "[0, 0.9]");
+  if (!(p.contact_gap >= 0 && p.contact_gap <= 1))
+    throw parameter_error("packing.contact_gap", p.contact_gap, "[0, 1] (x the mean sphere radius)");
+  if (p.max_iterations < 1)
+    throw parameter_error("packing.max_iterations", p.max_iterations, ">= 1");
   if (o.fracture_energy != energy_scaling::eq8 && o.fracture_energy != energy_scaling::voronoi_face)
     throw parameter_error("fracture_energy", static_cast<double>(static_cast<int>(o.fracture_energy)),
                           "energy_scaling::eq8 or energy_scaling::voronoi_face");
+}
+
+/// A face shared by two material cells a < b, its area the mean of its two sides'.
+struct face {
+  int a, b;
+  double area;
+};
+
+/// Pairs the two sides of each face (sorted by (a, b)): a face seen from one side
+/// only is dropped when below `tiny` (a voro++ round-off artefact) and an internal
+/// error otherwise, as are two sides that disagree on the area.
+inline std::vector<face> paired_faces(std::vector<half_face>& faces, double tiny) {
+  std::sort(faces.begin(), faces.end(), [](const half_face& x, const half_face& y) {
+    if (x.a != y.a) return x.a < y.a;
+    if (x.b != y.b) return x.b < y.b;
+    return x.side < y.side;
+  });
+  std::vector<face> out;
+  for (std::size_t f = 0; f < faces.size();) {
+    const int a = faces[f].a, b = faces[f].b;
+    double side_area[2] = {0, 0};
+    bool seen[2] = {false, false};
+    for (; f < faces.size() && faces[f].a == a && faces[f].b == b; ++f) {
+      side_area[faces[f].side] += faces[f].area;
+      seen[faces[f].side] = true;
+    }
+    if (!(seen[0] && seen[1])) {
+      const double area = side_area[0] + side_area[1];
+      if (area <= tiny) continue;
+      std::ostringstream m;
+      m << "dbm: the Voronoi face between elements " << a << " and " << b
+        << " is seen from one cell only (area " << format_number(area) << ")";
+      throw std::logic_error(m.str());
+    }
+    if (std::fabs(side_area[0] - side_area[1]) >
+        tiny + 1e-9 * std::max(side_area[0], side_area[1])) {
+      std::ostringstream m;
+      m << "dbm: the two cells of elements " << a << " and " << b
+        << " disagree on their face's area: " << format_number(side_area[0]) << " and "
+        << format_number(side_area[1]);
+      throw std::logic_error(m.str());
+    }
+    const double area = 0.5 * (side_area[0] + side_area[1]);
+    if (area > 0) out.push_back(face{a, b, area});
+  }
+  return out;
+}
+
+/// Drops the beams of the faces below drop_faces x mean_face (the kept beams keep
+/// their bits); count[k] is element k's number of beams before.
+inline void drop_small_faces(specimen& s, const specimen_options& o, const std::vector<int>& count) {
+  if (!(o.drop_faces > 0)) return;
+  const int n = s.element_count();
+  const double below = o.drop_faces * s.mean_face;
+  std::vector<int> kept(static_cast<std::size_t>(n), 0);
+  std::size_t w = 0;
+  for (std::size_t k = 0; k < s.beams.size(); ++k) {
+    const beam_site& bs = s.beams[k];
+    if (bs.A_voronoi < below) continue;
+    ++kept[static_cast<std::size_t>(bs.i)];
+    ++kept[static_cast<std::size_t>(bs.j)];
+    s.beams[w++] = bs;
+  }
+  s.dropped_faces = static_cast<int>(s.beams.size() - w);
+  s.beams.resize(w);
+  for (int k = 0; k < n; ++k)
+    if (kept[static_cast<std::size_t>(k)] == 0) {
+      std::ostringstream why;
+      why << "leaves element " << k << " without any beam (all its "
+          << count[static_cast<std::size_t>(k)] << " faces are below "
+          << format_number(below) << " m^2)";
+      throw parameter_error("drop_faces", o.drop_faces, "a fraction that leaves every element a beam",
+                            why.str());
+    }
+}
+
+/// Mass and inertia of every element from its cell: m = density V, I of the
+/// sphere of volume V.
+inline void set_mass_and_inertia(specimen& s, double density) {
+  const double pi = dbm::detail::pi<double>();
+  const std::size_t n = s.position.size();
+  s.mass.resize(n);
+  s.inertia.resize(n);
+  for (std::size_t q = 0; q < n; ++q) {
+    s.mass[q] = density * s.volume[q];
+    const double R_eq = cube_root(3 * s.volume[q] / (4 * pi));
+    s.inertia[q] = 0.4 * s.mass[q] * R_eq * R_eq;
+  }
+}
+
+/// The packed-sphere lattice: pack_spheres, Morton order, contacts within the gap,
+/// the spheres' radical tessellation, one beam per contact that shares a face.
+inline specimen build_packed(const region& r, const specimen_options& o) {
+  if (r.dim != 3)
+    throw parameter_error("lattice", static_cast<double>(static_cast<int>(o.lattice)),
+                          "lattice_kind::voronoi for the plate",
+                          "packed spheres are built for the 3D shapes (cylinder, prism) only");
+  sphere_packing p = pack_spheres(r, o);
+  const std::vector<int> order = morton_order(p.centre, r.lo, r.hi);
+  const int n = o.elements;
+  specimen s;
+  s.shape = r.shape;
+  s.bounds = Eigen::AlignedBox3d(r.lo, r.hi);
+  s.lattice = lattice_kind::packed_spheres;
+  s.drop_faces = o.drop_faces;
+  s.fracture_energy = o.fracture_energy;
+  s.solid_fraction = p.fraction;
+  s.packing_iterations = p.iterations;
+  s.position.resize(static_cast<std::size_t>(n));
+  s.radius.resize(static_cast<std::size_t>(n));
+  double R_mean = 0, R_max = 0;
+  for (int k = 0; k < n; ++k) {
+    const std::size_t q = static_cast<std::size_t>(order[static_cast<std::size_t>(k)]);
+    s.position[static_cast<std::size_t>(k)] = p.centre[q];
+    s.radius[static_cast<std::size_t>(k)] = p.radius[q];
+    R_mean += p.radius[q] / n;
+    R_max = std::max(R_max, p.radius[q]);
+  }
+  {
+    const double pi = dbm::detail::pi<double>(), w = 3 * R_mean;
+    const bool cyl = r.shape == specimen::kind::cylinder;
+    const Eigen::Vector3d lo = r.lo + Eigen::Vector3d::Constant(w), hi = r.hi - Eigen::Vector3d::Constant(w);
+    const double inner = r.radius - w;
+    double solid = 0;
+    for (int k = 0; k < n; ++k) {
+      const Eigen::Vector3d& c = s.position[static_cast<std::size_t>(k)];
+      const bool inside = cyl ? (c.x() * c.x() + c.y() * c.y() < inner * inner && c.z() > lo.z() && c.z() < hi.z())
+                              : ((c.array() > lo.array()).all() && (c.array() < hi.array()).all());
+      const double R = s.radius[static_cast<std::size_t>(k)];
+      if (inside) solid += 4.0 / 3.0 * pi * R * R * R;
+    }
+    const double volume = cyl ? pi * inner * inner * (hi.z() - lo.z()) : (hi - lo).prod();
+    if (volume > 0 && (!cyl || inner > 0) && (hi - lo).minCoeff() > 0) s.bulk_solid_fraction = solid / volume;
+  }
+
+  // Contacts: gap = |c_i - c_j| - R_i - R_j <= contact_gap x the mean radius.
+  const double gap_max = o.packing.contact_gap * R_mean;
+  sphere_cells cells(r.lo, r.hi, 2 * R_max + gap_max);
+  cells.fill(s.position);
+  std::vector<std::pair<int, int>> contacts;
+  double closest2 = std::numeric_limits<double>::infinity();
+  cells.for_each_pair(s.position, [&](int i, int j) {
+    const double d2 = (s.position[static_cast<std::size_t>(j)] - s.position[static_cast<std::size_t>(i)]).squaredNorm();
+    closest2 = std::min(closest2, d2);
+    const double reach = s.radius[static_cast<std::size_t>(i)] + s.radius[static_cast<std::size_t>(j)] + gap_max;
+    if (d2 <= reach * reach) contacts.emplace_back(i, j);
+  });
+  std::sort(contacts.begin(), contacts.end());
+  s.min_distance = std::sqrt(closest2);
+
+  // The radical tessellation, in coordinates scaled by the mean diameter.
+  const double scale = 2 * R_mean;
+  std::vector<half_face> halves;
+  voronoi_cells(r, s.position, {}, scale, s.volume, halves, &s.radius);
+  const std::vector<face> faces = paired_faces(halves, 1e-9 * scale * scale);
+
+  // Beams: the contacts that share a face (both lists sorted by (a, b)).
+  std::vector<int> count(static_cast<std::size_t>(n), 0);
+  std::size_t f = 0;
+  for (const auto& c : contacts) {
+    while (f < faces.size() && std::make_pair(faces[f].a, faces[f].b) < c) ++f;
+    if (f < faces.size() && faces[f].a == c.first && faces[f].b == c.second) {
+      const Eigen::Vector3d& pa = s.position[static_cast<std::size_t>(c.first)];
+      const Eigen::Vector3d& pb = s.position[static_cast<std::size_t>(c.second)];
+      s.beams.push_back(beam_site{c.first, c.second, faces[f].area, 0.0, (pb - pa).norm()});
+      ++count[static_cast<std::size_t>(c.first)];
+      ++count[static_cast<std::size_t>(c.second)];
+    } else {
+      ++s.contacts_without_face;
+    }
+  }
+  // A sphere with no contact (a rattler of the packing) is bonded to the Laguerre
+  // neighbour with the smallest gap: every element needs a beam.
+  std::vector<int> nearest(static_cast<std::size_t>(n), -1);
+  std::vector<double> nearest_gap(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
+  std::vector<double> nearest_area(static_cast<std::size_t>(n), 0);
+  for (const face& fc : faces) {
+    const std::size_t a = static_cast<std::size_t>(fc.a), b = static_cast<std::size_t>(fc.b);
+    const double g = (s.position[b] - s.position[a]).norm() - s.radius[a] - s.radius[b];
+    for (const auto& [self, other] : {std::make_pair(a, b), std::make_pair(b, a)})
+      if (count[self] == 0 && g < nearest_gap[self]) {
+        nearest_gap[self] = g;
+        nearest[self] = static_cast<int>(other);
+        nearest_area[self] = fc.area;
+      }
+  }
+  for (int k = 0; k < n; ++k) {
+    const std::size_t q = static_cast<std::size_t>(k);
+    if (count[q] > 0) continue;
+    if (nearest[q] < 0) {
+      std::ostringstream why;
+      why << "leaves element " << k << " without any Laguerre neighbour";
+      throw parameter_error("elements", n, "a count for which every element has a neighbour", why.str());
+    }
+    const int other = nearest[q];
+    const int a = std::min(k, other), b = std::max(k, other);
+    s.beams.push_back(beam_site{a, b, nearest_area[q], 0.0,
+                                (s.position[static_cast<std::size_t>(b)] - s.position[static_cast<std::size_t>(a)]).norm()});
+    ++count[q];
+    ++count[static_cast<std::size_t>(other)];
+    ++s.rattlers;
+  }
+  std::sort(s.beams.begin(), s.beams.end(),
+            [](const beam_site& x, const beam_site& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
+
+  double face_sum = 0;
+  for (const beam_site& bs : s.beams) face_sum += bs.A_voronoi;
+  if (!s.beams.empty()) s.mean_face = face_sum / static_cast<double>(s.beams.size());
+  set_mass_and_inertia(s, o.density);
+  for (beam_site& bs : s.beams)
+    bs.radius = o.r_mu * 0.5 * (s.radius[static_cast<std::size_t>(bs.i)] + s.radius[static_cast<std::size_t>(bs.j)]);
+  drop_small_faces(s, o, count);
+  return s;
 }
 
 /// Everything after the shape: points, order, cells, beams, element properties.
@@ -610,6 +1096,7 @@ inline specimen build(const region& r, const specimen_options& o) {
   if (!(r.measure > 0))
     throw parameter_error(r.dim == 3 ? "volume" : "area", r.measure, "> 0",
                           "leaves an empty specimen");
+  if (o.lattice == lattice_kind::packed_spheres) return build_packed(r, o);
   const double d = o.min_distance_factor * dim_root(r.measure / n, r.dim);
   if (!(d < r.smallest)) {
     std::ostringstream why;
@@ -647,45 +1134,14 @@ inline specimen build(const region& r, const specimen_options& o) {
   std::vector<half_face> faces;
   voronoi_cells(r, s.position, pts.voids, d, s.volume, faces);
 
-  // Pair the two sides of each face.
-  std::sort(faces.begin(), faces.end(), [](const half_face& x, const half_face& y) {
-    if (x.a != y.a) return x.a < y.a;
-    if (x.b != y.b) return x.b < y.b;
-    return x.side < y.side;
-  });
   const double tiny = 1e-9 * d * d;
-  for (std::size_t f = 0; f < faces.size();) {
-    const int a = faces[f].a, b = faces[f].b;
-    double side_area[2] = {0, 0};
-    bool seen[2] = {false, false};
-    for (; f < faces.size() && faces[f].a == a && faces[f].b == b; ++f) {
-      side_area[faces[f].side] += faces[f].area;
-      seen[faces[f].side] = true;
-    }
-    if (!(seen[0] && seen[1])) {
-      const double area = side_area[0] + side_area[1];
-      if (area <= tiny) continue;
-      std::ostringstream m;
-      m << "dbm: the Voronoi face between elements " << a << " and " << b
-        << " is seen from one cell only (area " << format_number(area) << ")";
-      throw std::logic_error(m.str());
-    }
-    if (std::fabs(side_area[0] - side_area[1]) >
-        tiny + 1e-9 * std::max(side_area[0], side_area[1])) {
-      std::ostringstream m;
-      m << "dbm: the two cells of elements " << a << " and " << b
-        << " disagree on their face's area: " << format_number(side_area[0]) << " and "
-        << format_number(side_area[1]);
-      throw std::logic_error(m.str());
-    }
-    const double area = 0.5 * (side_area[0] + side_area[1]);
-    if (!(area > 0)) continue;
-    const Eigen::Vector3d& pa = s.position[static_cast<std::size_t>(a)];
-    const Eigen::Vector3d& pb = s.position[static_cast<std::size_t>(b)];
+  for (const face& f : paired_faces(faces, tiny)) {
+    const Eigen::Vector3d& pa = s.position[static_cast<std::size_t>(f.a)];
+    const Eigen::Vector3d& pb = s.position[static_cast<std::size_t>(f.b)];
     bool crosses = false;
     for (const notch& nt : r.notches) crosses = crosses || segment_crosses_notch(pa, pb, nt);
     if (crosses) continue;
-    s.beams.push_back(beam_site{a, b, area, 0.0, (pb - pa).norm()});
+    s.beams.push_back(beam_site{f.a, f.b, f.area, 0.0, (pb - pa).norm()});
   }
 
   // Element radius (from every Voronoi neighbour, dropped faces included), mass,
@@ -701,10 +1157,7 @@ inline specimen build(const region& r, const specimen_options& o) {
     face_sum += bs.A_voronoi;
   }
   if (!s.beams.empty()) s.mean_face = face_sum / static_cast<double>(s.beams.size());
-  const double pi = dbm::detail::pi<double>();
   s.radius.resize(static_cast<std::size_t>(n));
-  s.mass.resize(static_cast<std::size_t>(n));
-  s.inertia.resize(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
     const std::size_t q = static_cast<std::size_t>(k);
     if (count[q] == 0) {
@@ -717,37 +1170,12 @@ inline specimen build(const region& r, const specimen_options& o) {
                             why.str());
     }
     s.radius[q] = 0.5 * sum[q] / count[q];
-    s.mass[q] = o.density * s.volume[q];
-    const double R_eq = cube_root(3 * s.volume[q] / (4 * pi));
-    s.inertia[q] = 0.4 * s.mass[q] * R_eq * R_eq;
   }
+  set_mass_and_inertia(s, o.density);
   for (beam_site& bs : s.beams)
     bs.radius = o.r_mu * 0.5 * (s.radius[static_cast<std::size_t>(bs.i)] + s.radius[static_cast<std::size_t>(bs.j)]);
 
-  // Drop the beams of the small faces (the kept beams keep their bits).
-  if (o.drop_faces > 0) {
-    const double below = o.drop_faces * s.mean_face;
-    std::vector<int> kept(static_cast<std::size_t>(n), 0);
-    std::size_t w = 0;
-    for (std::size_t k = 0; k < s.beams.size(); ++k) {
-      const beam_site& bs = s.beams[k];
-      if (bs.A_voronoi < below) continue;
-      ++kept[static_cast<std::size_t>(bs.i)];
-      ++kept[static_cast<std::size_t>(bs.j)];
-      s.beams[w++] = bs;
-    }
-    s.dropped_faces = static_cast<int>(s.beams.size() - w);
-    s.beams.resize(w);
-    for (int k = 0; k < n; ++k)
-      if (kept[static_cast<std::size_t>(k)] == 0) {
-        std::ostringstream why;
-        why << "leaves element " << k << " without any beam (all its "
-            << count[static_cast<std::size_t>(k)] << " faces are below "
-            << format_number(below) << " m^2)";
-        throw parameter_error("drop_faces", o.drop_faces, "a fraction that leaves every element a beam",
-                              why.str());
-      }
-  }
+  drop_small_faces(s, o, count);
   return s;
 }
 
