@@ -3,7 +3,7 @@
 //
 //   carpiuc [--notch single|double] [--loading FILE.csv] [--time-scale S]
 //           [--duration S] [--fd-band M] [--weak-radius M] [--E-M PA] [--Gf J/m2]
-//           [--eps-e E] [--eps-e-weak E] [--alpha A] [--dt-ratio R] [--no-closure]
+//           [--eps-e E] [--eps-e-weak E] [--alpha A] [--dt-ratio R] [--no-closure] [--effects E]
 //           [common options]
 //
 // Set-up, parameters (Table 5, F_D, weakened corner beams) and measurements:
@@ -69,7 +69,8 @@ private:
 };
 
 template <class Model>
-int run(const ex::common_options& opt, ex::carpiuc_options o, const ex::loading_path& path, bool closure) {
+int run(const ex::common_options& opt, ex::carpiuc_options o, const ex::loading_path& path, bool closure,
+        const std::string& effects) {
   ex::summary sum;
   sum.set_options(opt);
   const auto plate = ex::build_carpiuc_plate(o);
@@ -98,7 +99,7 @@ int run(const ex::common_options& opt, ex::carpiuc_options o, const ex::loading_
     j["band_angle_deg"] = std::isfinite(st.band_angle_deg) ? nlohmann::json(st.band_angle_deg) : nlohmann::json();
     stages.push_back(j);
   }
-  sum.set("notch", ex::to_string(o.notch)).set("closure", closure);
+  sum.set("notch", ex::to_string(o.notch)).set("closure", closure).set("effects", effects);
   sum.set("elements", r.elements).set("beams", r.beams).set("steps", r.steps).set("dt", r.dt);
   sum.set("dt_crit", r.dt_crit).set("dt_ratio", o.dt_ratio).set("model_thickness_m", r.t_model);
   sum.set("E_M_Pa", o.E_M).set("E_mu_Pa", r.E_mu).set("nu_M", r.nu_M).set("r_mu", o.r_mu).set("nu_mu", o.nu_mu);
@@ -150,16 +151,21 @@ int main(int argc, char** argv) {
   app.add_option("--dt-ratio", o.dt_ratio, "dt / dt_crit, in (0, 1)")->capture_default_str();
   app.add_option("--thickness-factor", o.thickness_factor, "model thickness / cell spacing")
       ->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_flag("--no-closure", no_closure, "without the unilateral effect (paper 3.3)");
+  app.add_flag("--no-closure", no_closure, "without the unilateral effect (paper 3.3; = --effects no_closure)");
+  std::string effects = "all";
+  ex::add_effects_option(app, effects);
   CLI11_PARSE(app, argc, argv);
+  if (no_closure) effects = "no_closure";
   try {
     o.notch = ex::parse_notch_kind(notch);
     o.seed = opt.seed;
     o.elements = opt.elements > 0 ? opt.elements : (opt.quick ? 1500 : 7800);
     const ex::loading_path path =
         loading.empty() ? ex::builtin_path(o.notch, o.eps_e * 0.2, o.duration) : ex::read_loading_csv(loading, time_scale);
-    return no_closure ? run<ex::carpiuc_model_without_closure>(opt, o, path, false)
-                      : run<ex::carpiuc_model>(opt, o, path, true);
+    return ex::with_effects<dbm::effect::damage_factor | dbm::effect::planar>(effects, [&](auto model) {
+      using M = decltype(model);
+      return run<M>(opt, o, path, M::closure, effects);
+    });
   } catch (const std::exception& e) {
     std::fprintf(stderr, "carpiuc: %s\n", e.what());
     return 1;

@@ -4,7 +4,8 @@
 // held), past the peak into the softening.  Compression needs the closure model
 // (eq 13-14), which is on.
 //
-//   cylinder_compression [--ends free|clamped] [--end-at F] [cylinder options] [common options]
+//   cylinder_compression [--ends free|clamped] [--end-at F] [cylinder options]
+//                        [--lattice voronoi|packed] [lattice options] [--effects E] [common options]
 //
 // Writes DIR/stress_strain.csv (stress tension positive), DIR/summary.json
 // (peak_compressive_stress_Pa, and with --tensile-peak the compression/tension
@@ -32,7 +33,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--tensile-peak", tensile_peak, "tensile strength of the same lattice (Pa), for the ratio")
       ->check(CLI::PositiveNumber);
+  ex::lattice_cli_options lattice;
+  ex::add_lattice_options(app, lattice);
+  std::string effects = "all";
+  ex::add_effects_option(app, effects);
   CLI11_PARSE(app, argc, argv);
+  ex::apply_lattice_calibration(app, lattice, o);
   if (opt.quick && app.count("--speed") == 0) o.speed = 0.25;
   o.elements = opt.elements > 0 ? opt.elements : (opt.quick ? 600 : 5700);
   o.seed = opt.seed;
@@ -41,17 +47,22 @@ int main(int argc, char** argv) {
     o.ends = ex::parse_end_condition(ends);
     ex::summary sum;
     sum.set_options(opt);
-    const auto s = ex::build_cylinder(o);
-    std::printf("cylinder R 35 mm x 70 mm: %d elements, %d beams; %s ends; speed %g m/s, alpha %g\n",
-                s.element_count(), s.beam_count(), ends.c_str(), o.speed, o.alpha);
+    const auto s = ex::build_cylinder(o, lattice);
+    std::printf("cylinder R 35 mm x 70 mm: %d elements, %d beams (%s lattice); %s ends; speed %g m/s, "
+                "alpha %g; effects %s\n", s.element_count(), s.beam_count(), dbm::lattice::to_string(s.lattice),
+                ends.c_str(), o.speed, o.alpha, effects.c_str());
     ex::file_observer files(opt.out, opt.vtk_every);
-    const auto r = ex::run_cylinder_test<ex::with_closure>(o, s, files);
+    const auto r = ex::with_effects(effects, [&](auto model) {
+      return ex::run_cylinder_test<decltype(model)>(o, s, files);
+    });
     files.flush();
     std::printf("compressive peak %.4g Pa at strain %.4g; %s after %ld steps (%d beams broken), %.1f s\n",
                 r.peak_compressive_stress, r.peak_compressive_strain,
                 r.completed ? "softening reached" : "NOT past the peak", r.steps,
                 r.curve.empty() ? 0 : r.curve.back().broken, r.wall_s);
     ex::set_cylinder_summary(sum, o, r);
+    ex::set_lattice_summary(sum, s);
+    sum.set("effects", effects);
     if (tensile_peak > 0) {
       sum.set("tensile_peak_Pa", tensile_peak).set("compression_tension_ratio", r.peak_compressive_stress / tensile_peak);
       std::printf("compression / tension = %.3g\n", r.peak_compressive_stress / tensile_peak);

@@ -3,11 +3,16 @@
 //
 //   cylinder_tension [--speed V] [--E-mu PA] [--r-mu R] [--Gf J/m2] [--eps-e E] [--alpha A]
 //                    [--dt-ratio R] [--damping C] [--max-strain S] [--checkpoint-every K]
-//                    [--drop-faces THETA] [common options]
+//                    [--lattice voronoi|packed] [lattice options] [--effects E]
+//                    [--protected-ends L] [common options]
 //
 // Set-up and measurements: include/dbm/verify/cylinder_test.hpp (free ends moving at
-// +-V/2); --drop-faces THETA: no beam on the Voronoi faces below THETA x the
-// mean face (dbm::lattice::specimen_options::drop_faces).  The run stops when
+// +-V/2); the lattice options (examples/common/cylinder_cli.hpp, docs/lattice.md):
+// --lattice packed for the packed-sphere lattice, --drop-faces THETA (no beam on
+// the faces below THETA x the mean face), --energy-scaling; --effects drops one of
+// the model's effects (docs/accuracy-cost.md); --protected-ends L makes the end
+// layers non-damageable (F_D ramp, cylinder_test_options::protected_ends). The
+// curve has the mid-length extensometer's strain beside the imposed one.  The run stops when
 // the stress has fallen below 1% of its peak past twice the peak strain (or at
 // --max-strain).  Writes DIR/stress_strain.csv,
 // DIR/summary.json (peak_stress_Pa, Gf_J_m2 = area under the stress-displacement
@@ -24,7 +29,7 @@ namespace {
 
 template <class Model, class T = double>
 int run(const dbm::examples::common_options& opt, dbm::examples::cylinder_test_options o,
-        const dbm::examples::lattice_cli_options& l) {
+        const dbm::examples::lattice_cli_options& l, const std::string& effects = "all") {
   namespace ex = dbm::examples;
   ex::summary sum;
   sum.set_options(opt);
@@ -60,7 +65,7 @@ int run(const dbm::examples::common_options& opt, dbm::examples::cylinder_test_o
               r.steps, r.curve.empty() ? 0 : r.curve.back().broken, r.wall_s);
   ex::set_cylinder_summary(sum, o, r);
   ex::set_lattice_summary(sum, s);
-  sum.set("failed", r.completed).set("damping", o.damping);
+  sum.set("failed", r.completed).set("damping", o.damping).set("effects", effects);
   std::printf("wrote %s/stress_strain.csv and %s\n", opt.out.c_str(), sum.write(opt.out).c_str());
   return r.completed ? 0 : 2;
 }
@@ -85,11 +90,31 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"second_order", "gl2", "gl3", "gl5"}));
   app.add_option("--precision", precision, "scalar type of the lattice: double (default) or float")
       ->check(CLI::IsMember({"double", "float"}));
+  std::string effects = "all";
+  dbm::examples::add_effects_option(app, effects);
+  app.add_option("--protected-ends", o.protected_ends,
+                 "non-damageable end layers: F_D = 0 in the end groups' depth, a smoothstep to 1 over this "
+                 "length beyond (m; 0: off)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
+  dbm::examples::apply_lattice_calibration(app, lattice, o);
   if (opt.quick && app.count("--speed") == 0) o.speed = 0.05;
   try {
     namespace fx = dbm::effect;
     namespace cv = dbm::curvilinear;
+    if (o.protected_ends > 0) {
+      if (effects != "all" || o.damping > 0 || rule != "second_order" || precision != "double")
+        throw dbm::parameter_error("protected_ends", o.protected_ends,
+                                   "0 with --effects, --damping, --rule or --precision");
+      return run<dbm::model<fx::all | fx::damage_factor>>(opt, o, lattice, effects);
+    }
+    if (effects != "all") {
+      if (o.damping > 0 || rule != "second_order" || precision != "double")
+        throw dbm::parameter_error("effects", 0.0, "all with --damping, --rule or --precision");
+      return dbm::examples::with_effects(effects, [&](auto model) {
+        return run<decltype(model)>(opt, o, lattice, effects);
+      });
+    }
     if (rule != "second_order" || precision != "double") {
       if (o.damping > 0) throw dbm::parameter_error("damping", o.damping, "0 with --rule or --precision");
       if (precision == "float") return run<dbm::model<>, float>(opt, o, lattice);

@@ -70,10 +70,9 @@ int main(int argc, char** argv) {
   app.add_option("--eps-e", eps_e, "eps_e,I (snap-back count)")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--alpha", alpha, "alpha (snap-back count)")->capture_default_str()->check(CLI::PositiveNumber);
   dbm::examples::add_lattice_options(app, lattice);
-  app.add_option("--energy-scaling", scaling, "G_f,I* scaling: eq8 (paper) or voronoi_face")
-      ->capture_default_str()->check(CLI::IsMember({"eq8", "voronoi_face"}));
   app.add_flag("--vtk", vtk, "write DIR/specimen_elements.vtp and DIR/specimen_beams.vtp");
   CLI11_PARSE(app, argc, argv);
+  scaling = lattice.energy_scaling;
   try {
     dbm::examples::summary sum;
     sum.set_options(opt);

@@ -38,6 +38,8 @@ def load(d):
 
 def label(s):
     text = f"{s['shape']} {s['elements']}, seed {s['options']['seed']}, r_mu {s['r_mu']:g}"
+    if s.get("lattice", "voronoi") != "voronoi":
+        text = s["lattice"].replace("_", " ") + ", " + text
     if s.get("drop_faces", 0) > 0:
         text += f", faces >= {s['drop_faces']:g} x mean"
     return text

@@ -33,22 +33,40 @@ inline void add_cylinder_options(CLI::App& app, cylinder_test_options& o) {
 struct lattice_cli_options {
   std::string lattice = "voronoi";  ///< voronoi or packed
   double drop_faces = 0;  ///< no beam on faces below this fraction of the mean face, in [0, 1)
+  std::string energy_scaling = "eq8";  ///< eq8 (paper) or voronoi_face
   lattice::packing_options packing;
 };
 
 inline void add_lattice_options(CLI::App& app, lattice_cli_options& l) {
   app.add_option("--lattice", l.lattice,
-                 "voronoi (RSA points, a beam per Voronoi face) or packed (packed spheres, a beam per contact)")
+                 "voronoi (RSA points, a beam per Voronoi face) or packed (packed spheres, a beam per contact; "
+                 "--E-mu and --r-mu then default to its calibration, 199.3 GPa and 0.6027)")
       ->capture_default_str()->check(CLI::IsMember({"voronoi", "packed"}));
   app.add_option("--drop-faces", l.drop_faces,
                  "no beam on faces below THETA x the mean face, THETA in [0, 1) (0: every face)")
       ->capture_default_str();
+  app.add_option("--energy-scaling", l.energy_scaling,
+                 "G_f,I* of a beam: eq8 (paper, (A / A_voronoi) G_f,I) or voronoi_face ((A_voronoi / A) G_f,I)")
+      ->capture_default_str()->check(CLI::IsMember({"eq8", "voronoi_face"}));
   app.add_option("--solid-fraction", l.packing.solid_fraction, "packed: target solid fraction, walls included")
       ->capture_default_str();
   app.add_option("--radius-spread", l.packing.radius_spread, "packed: radii uniform in [1 - S, 1 + S] x the mean")
       ->capture_default_str();
   app.add_option("--contact-gap", l.packing.contact_gap, "packed: bond pairs whose gap is <= this x the mean radius")
       ->capture_default_str();
+}
+
+/// The packed-sphere lattice's elastic calibration on the cylinder of paper 3.2
+/// (docs/lattice.md, "Calibration": 5700 elements, seeds 1-3, E_M 39.4 GPa, nu_M 0.2).
+inline constexpr double packed_E_mu = 1.993e11, packed_r_mu = 0.6027;
+
+/// With --lattice packed, E_mu and r_mu not given on the command line take the
+/// packed lattice's calibration (the defaults of cylinder_test_options are the
+/// Voronoi lattice's).
+inline void apply_lattice_calibration(const CLI::App& app, const lattice_cli_options& l, cylinder_test_options& o) {
+  if (l.lattice != "packed") return;
+  if (app.count("--E-mu") == 0) o.E_mu = packed_E_mu;
+  if (app.count("--r-mu") == 0) o.r_mu = packed_r_mu;
 }
 
 /// The builder's options for a seed, an element count and r_mu with the lattice options.
@@ -60,6 +78,8 @@ inline lattice::specimen_options specimen_options_of(std::uint64_t seed, int ele
   so.r_mu = r_mu;
   so.lattice = l.lattice == "packed" ? lattice::lattice_kind::packed_spheres : lattice::lattice_kind::voronoi;
   so.drop_faces = l.drop_faces;
+  so.fracture_energy = l.energy_scaling == "voronoi_face" ? lattice::energy_scaling::voronoi_face
+                                                          : lattice::energy_scaling::eq8;
   so.packing = l.packing;
   return so;
 }
@@ -96,6 +116,7 @@ inline void set_cylinder_summary(summary& sum, const cylinder_test_options& o, c
   sum.set("speed_m_s", o.speed).set("E_mu_Pa", o.E_mu).set("r_mu", o.r_mu).set("nu_mu", o.nu_mu);
   sum.set("G_f_I_J_m2", o.G_f).set("eps_e_I", o.eps_e).set("alpha", o.alpha);
   sum.set("peak_stress_Pa", r.peak_stress).set("peak_strain", r.peak_strain);
+  sum.set("peak_extensometer_strain", r.peak_extensometer_strain).set("protected_ends_m", o.protected_ends);
   sum.set("peak_compressive_stress_Pa", r.peak_compressive_stress)
       .set("peak_compressive_strain", r.peak_compressive_strain);
   sum.set("Gf_J_m2", r.Gf).set("completed", r.completed).set("max_energy_error", r.max_energy_error);
@@ -105,6 +126,8 @@ inline void set_cylinder_summary(summary& sum, const cylinder_test_options& o, c
     const auto& e = r.curve.back().energy;
     sum.set("energy", nlohmann::json{{"kinetic_J", e.kinetic}, {"elastic_J", e.elastic},
                                      {"dissipated_J", e.dissipated}, {"damping_J", e.damping},
+                                     {"dissipated_mode_I_J", e.dissipated_mode_I},
+                                     {"dissipated_mode_II_J", e.dissipated_mode_II},
                                      {"external_work_J", e.external_work}});
   }
   nlohmann::json snaps = nlohmann::json::array();

@@ -269,5 +269,29 @@ private:
   int width_ = 0;
 };
 
+/// --effects: the paper's model (all), the same without one of its effects
+/// (docs/accuracy-cost.md, section "Effects"), or with the printed closure
+/// (docs/model.md section 7): f(model{}) for the chosen one.
+inline void add_effects_option(CLI::App& app, std::string& effects) {
+  app.add_option("--effects", effects,
+                 "all (paper), no_torsion, no_mode_II (no curvilinear excess), no_closure, "
+                 "mode_I (damage and closure only), printed_closure (the paper's eq 13-14, which creates energy)")
+      ->capture_default_str()->check(
+          CLI::IsMember({"all", "no_torsion", "no_mode_II", "no_closure", "mode_I", "printed_closure"}));
+}
+
+/// Extra: scene effects every variant keeps (planar, damage_factor for the plates).
+template <unsigned Extra = 0, class F>
+auto with_effects(const std::string& effects, F&& f) -> decltype(f(dbm::model<dbm::effect::all | Extra>{})) {
+  namespace fx = dbm::effect;
+  if (effects == "all") return f(dbm::model<fx::all | Extra>{});
+  if (effects == "no_torsion") return f(dbm::model<fx::damage | fx::mode_II | fx::closure | Extra>{});
+  if (effects == "no_mode_II") return f(dbm::model<fx::damage | fx::torsion | fx::closure | Extra>{});
+  if (effects == "no_closure") return f(dbm::model<fx::damage | fx::mode_II | fx::torsion | Extra>{});
+  if (effects == "mode_I") return f(dbm::model<fx::damage | fx::closure | Extra>{});
+  if (effects == "printed_closure") return f(dbm::model<fx::all | fx::printed_closure | Extra>{});
+  throw std::invalid_argument("--effects: unknown choice '" + effects + "'");
+}
+
 }  // namespace examples
 }  // namespace dbm

@@ -99,6 +99,49 @@ TEST_CASE("cylinder test options: bad input is refused with its name") {
   CHECK_THROWS_WITH_AS(ex::run_cylinder_test<ex::with_closure>(o), doctest::Contains("damping"), dbm::parameter_error);
 }
 
+#ifndef DBM_CYLINDER_TESTS_SANITIZED
+TEST_CASE("protected ends: no damage in the end layers; the extensometer reads the strain of the middle") {
+  // 300 elements at 50 mm/s (slow enough for the middle to follow the ends: at
+  // 400 mm/s the peak comes within one wave transit; 80 elements leave too few
+  // in the extensometer's slabs), to 4 x the peak strain, with F_D = 0 in the end
+  // groups' depth rising to 1 over 10 mm.
+  auto o = small(ex::loading_program::tension, 1);
+  o.speed = 0.05;
+  o.max_strain = 4e-4;
+  o.protected_ends = 0.01;
+  CHECK_THROWS_WITH_AS(ex::run_cylinder_test<ex::with_closure>(o), doctest::Contains("protected_ends"),
+                       dbm::parameter_error);
+  const auto s = ex::build_cylinder(o);
+  const auto r = ex::run_cylinder_test<dbm::model<dbm::effect::all | dbm::effect::damage_factor>>(o, s);
+  REQUIRE(!r.snapshots.empty());
+  const double layer = o.end_depth * s.min_distance;
+  int in_layer = 0, damaged_in_layer = 0, damaged = 0;
+  for (std::size_t b = 0; b < r.beam_midpoint.size(); ++b) {
+    const double z = r.beam_midpoint[b].z(), from_end = std::min(z, o.length - z);
+    const bool d = r.snapshots.back().D[b] > 0;
+    damaged += d;
+    if (from_end <= layer) {
+      ++in_layer;
+      damaged_in_layer += d;
+    }
+  }
+  CHECK(in_layer > 0);
+  CHECK(damaged > 0);
+  CHECK(damaged_in_layer == 0);
+  // Before any damage the lattice strains about uniformly: at 30% of the peak the
+  // extensometer reads the imposed strain to within the lattice's disorder
+  // (measured 0.96-0.99 of it on the 1700- and 5700-element packed lattices).
+  std::size_t k = 0;
+  while (k + 1 < r.curve.size() && r.curve[k].stress < 0.3 * r.peak_stress) ++k;
+  const auto& early = r.curve[k];
+  CHECK(early.extensometer_strain > 0.8 * early.strain);
+  CHECK(early.extensometer_strain < 1.2 * early.strain);
+  o.protected_ends = -1;
+  CHECK_THROWS_WITH_AS(ex::run_cylinder_test<dbm::model<dbm::effect::all | dbm::effect::damage_factor>>(o, s),
+                       doctest::Contains("protected_ends"), dbm::parameter_error);
+}
+#endif
+
 TEST_CASE("tiny cylinder in tension: a peak, then softening, finite throughout") {
   // 80 elements at 400 mm/s: the smoke test that also runs under the sanitizers.
   auto o = small(ex::loading_program::tension, 1);

@@ -149,6 +149,11 @@ TEST_CASE_TEMPLATE("tension to rupture: energy balance with damage", T, float, d
   // which Verlet's kicks see half before and half after.  Measured 6.9e-3 (double)
   // and 9.0e-3 (float) of the work at dt = 0.1 dt_crit.
   CHECK(std::abs(e.balance()) <= 1.5e-2 * e.external_work);
+  // The split by pseudo mode adds up to the whole, and both modes took part
+  // (the rupture's lattice bends as it breaks).
+  CHECK(e.dissipated_mode_I > 0);
+  CHECK(e.dissipated_mode_II > 0);
+  CHECK(std::abs(e.dissipated_mode_I + e.dissipated_mode_II - e.dissipated) <= 1e-15 * e.dissipated);
 }
 
 TEST_CASE_TEMPLATE("the supports' work: reactions times imposed motion, balance to the scheme's accuracy", T,

@@ -86,6 +86,9 @@ enum class dof : int { x = 0, y = 1, z = 2, rx = 3, ry = 4, rz = 5 };
 struct energies {
   double kinetic = 0, elastic = 0, dissipated = 0, damping = 0, external_work = 0;
   double initial = 0;  ///< kinetic + elastic at construction
+  /// dissipated split by the pseudo mode that drove the damage (the beams'
+  /// dissipated_I and dissipated_II, paper eq 12's weights).
+  double dissipated_mode_I = 0, dissipated_mode_II = 0;
   double balance() const { return kinetic + elastic + dissipated + damping - external_work - initial; }
   /// |balance()| over the energy supplied so far (external work plus the
   /// initial energy), 0 before any: the measure every example reports (its
@@ -393,7 +396,7 @@ public:
   energies energy() const {
     energies e;
     const int n = element_count(), nb = beam_count();
-    double kin = 0, el = 0, dis = 0;
+    double kin = 0, el = 0, dis_I = 0, dis_II = 0;
     sync_beams();
     for (int i = 0; i < n; ++i)
       kin += 0.5 * (double(mass_[i]) * velocity_[i].template cast<double>().squaredNorm() +
@@ -401,11 +404,14 @@ public:
     for (int b = 0; b < nb; ++b) {
       const auto& beam = beams_[b];
       el += double(stored_energy<Model>(beam, state(beam.bond.i), state(beam.bond.j)));
-      dis += double(beam.dissipated_I) + double(beam.dissipated_II);
+      dis_I += double(beam.dissipated_I);
+      dis_II += double(beam.dissipated_II);
     }
     e.kinetic = kin;
     e.elastic = el;
-    e.dissipated = dis;
+    e.dissipated = dis_I + dis_II;
+    e.dissipated_mode_I = dis_I;
+    e.dissipated_mode_II = dis_II;
     e.damping = damping_work_;
     e.external_work = external_work_;
     e.initial = initial_energy_;

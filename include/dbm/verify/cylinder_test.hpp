@@ -103,6 +103,12 @@ struct cylinder_test_options {
   /// The reversal of the end velocity is a linear ramp over this time (s): an
   /// instantaneous jump would send a stress wave through the specimen.
   double reversal_ramp_s = 2e-5;
+  /// Non-damageable end layers (docs/verification.md, "Where the band forms"): > 0
+  /// gives each beam the damage factor F_D = 0 where its midpoint lies within the
+  /// end groups' depth of an end face, rising as a smoothstep to 1 over this
+  /// length (m) beyond; 0 (default): F_D = 1 everywhere.  Needs a Model with
+  /// effect::damage_factor.
+  double protected_ends = 0;
   long samples = 2000;  ///< about this many points of the curve per max_strain
   /// Damage snapshots past the peak, at these fractions of the peak stress
   /// (paper Fig. 8 points a-c); one more at the end (point d).
@@ -115,6 +121,10 @@ struct curve_point {
   double time = 0, strain = 0, stress = 0, displacement = 0;
   int broken = 0;
   int leg = 0;  ///< 0: first loading, 1: after the reversal
+  /// Mid-length extensometer: the change of the distance between the mean heights
+  /// of the elements within one minimum distance of z = L/4 and of z = 3L/4, over
+  /// that distance at the start (the strain of the middle half, away from the ends).
+  double extensometer_strain = 0;
   lattice::energies energy;
 };
 
@@ -140,6 +150,7 @@ struct cylinder_test_result {
   double dt = 0, dt_crit = 0, wall_s = 0;
   long steps = 0;
   double peak_stress = 0, peak_strain = 0;                          ///< tensile peak
+  double peak_extensometer_strain = 0;  ///< the extensometer's strain at the tensile peak
   double peak_compressive_stress = 0, peak_compressive_strain = 0;  ///< magnitudes
   double Gf = 0;  ///< J/m^2: area under the tensile stress-displacement curve
   /// tension: complete failure reached; compression: the softening end reached;
@@ -205,6 +216,7 @@ inline void validate(const cylinder_test_options& o) {
     throw parameter_error("unload_fraction", o.unload_fraction, "(0, 1]");
   require_positive("compress_to", o.compress_to);
   if (!(o.reversal_ramp_s >= 0)) throw parameter_error("reversal_ramp_s", o.reversal_ramp_s, ">= 0");
+  if (!(o.protected_ends >= 0)) throw parameter_error("protected_ends", o.protected_ends, ">= 0 (m)");
   for (double f : o.snapshot_fractions)
     if (!(f > 0 && f < 1)) throw parameter_error("snapshot fraction", f, "(0, 1)");
 }
@@ -232,7 +244,30 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
   const auto start = std::chrono::steady_clock::now();
   lt::material m{o.E_mu, o.nu_mu, dbm::make_damage_parameters(o.G_f, o.eps_e, o.alpha)};
   m.snap_back = lt::snap_back_policy::raise_energy;
-  lt::integrator<T, Model> lat(s, m, o.dt_ratio);
+  // The specimen's fracture-energy scaling, through the per-beam energies
+  // (lattice::fracture_energy_factor; 1 for eq 8).
+  const lt::beam_damage_map per_beam = [&s](int k, const lt::beam_damage& d) {
+    lt::beam_damage own = d;
+    own.damage.G_f_I *= lt::fracture_energy_factor(s, k);
+    return own;
+  };
+  // Non-damageable end layers: F_D from the beam midpoint's distance to the
+  // nearer end face.
+  const double layer = o.end_depth * s.min_distance;
+  const lt::beam_damage_map protected_map = [&s, &o, layer, per_beam](int k, const lt::beam_damage& d) {
+    lt::beam_damage own = per_beam(k, d);
+    const auto& b = s.beams[std::size_t(k)];
+    const double z = 0.5 * (s.position[b.i].z() + s.position[b.j].z());
+    const double t = std::clamp((std::min(z, o.length - z) - layer) / o.protected_ends, 0.0, 1.0);
+    own.factor = t * t * (3 - 2 * t);
+    return own;
+  };
+  if (o.protected_ends > 0 && !Model::damage_factor)
+    throw parameter_error("protected_ends", o.protected_ends, "0 (the model has no effect::damage_factor)");
+  lt::integrator<T, Model> lat(s, m, o.dt_ratio,
+                               o.protected_ends > 0 ? protected_map
+                               : s.fracture_energy == lt::energy_scaling::eq8 ? lt::beam_damage_map{}
+                                                                              : per_beam);
   if constexpr (Model::damping) lat.set_damping(o.damping);
   else if (o.damping > 0) throw parameter_error("damping", o.damping, "0 (the model has no effect::damping)");
   if (o.checkpoint_every > 0) lat.set_checkpoint(o.checkpoint_path, o.checkpoint_every);
@@ -267,6 +302,20 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
     for (int i : g) z += s.position[i].z();
     return z / double(g.size());
   };
+  // The extensometer's two slabs.
+  std::vector<int> slab_low, slab_high;
+  for (int i = 0; i < s.element_count(); ++i) {
+    if (std::abs(s.position[i].z() - 0.25 * o.length) < s.min_distance) slab_low.push_back(i);
+    if (std::abs(s.position[i].z() - 0.75 * o.length) < s.min_distance) slab_high.push_back(i);
+  }
+  if (slab_low.empty() || slab_high.empty())
+    throw parameter_error("elements", s.element_count(), "enough elements for the extensometer's slabs");
+  auto current_mean_z = [&](const std::vector<int>& g) {
+    double z = 0;
+    for (int i : g) z += double(lat.positions()[std::size_t(i)].z());
+    return z / double(g.size());
+  };
+  const double extensometer_base = current_mean_z(slab_high) - current_mean_z(slab_low);
   cylinder_test_result r;
   r.elements = s.element_count();
   r.beams = s.beam_count();
@@ -311,6 +360,7 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
     p.strain = p.displacement / r.gauge;
     p.broken = lat.broken_count();
     p.leg = leg;
+    p.extensometer_strain = (current_mean_z(slab_high) - current_mean_z(slab_low)) / extensometer_base - 1;
     p.energy = lat.energy();
     const double dW = 0.5 * (p.stress + last_stress) * (p.displacement - last_u);
     if (leg == 0 && o.program != loading_program::compression) r.Gf += dW;
@@ -320,7 +370,8 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
       throw numerical_error("cylinder test: non-finite stress at step " + std::to_string(p.step), p.step, -1, -1);
     const bool new_peak = o.program == loading_program::compression ? -p.stress > r.peak_compressive_stress
                                                                       : p.stress > r.peak_stress;
-    if (p.stress > r.peak_stress) r.peak_stress = p.stress, r.peak_strain = p.strain;
+    if (p.stress > r.peak_stress)
+      r.peak_stress = p.stress, r.peak_strain = p.strain, r.peak_extensometer_strain = p.extensometer_strain;
     if (-p.stress > r.peak_compressive_stress) r.peak_compressive_stress = -p.stress, r.peak_compressive_strain = -p.strain;
     // A dip before the real peak (the stress wave of the start) may have triggered
     // post-peak snapshots: a higher peak of the first leg makes them void.
@@ -407,7 +458,7 @@ public:
         dir + "/stress_strain.csv",
         std::vector<std::string>{"step", "time_s", "strain", "stress_Pa", "displacement_m", "leg",
                                  "broken_beams", "kinetic_J", "elastic_J", "dissipated_J", "damping_J",
-                                 "external_work_J"},
+                                 "external_work_J", "extensometer_strain"},
         20);
   }
 
@@ -423,7 +474,7 @@ public:
   void sample(const Lattice& lat, const curve_point& p) {
     const auto& e = p.energy;
     csv_->row({double(p.step), p.time, p.strain, p.stress, p.displacement, double(p.leg), double(p.broken),
-               e.kinetic, e.elastic, e.dissipated, e.damping, e.external_work});
+               e.kinetic, e.elastic, e.dissipated, e.damping, e.external_work, p.extensometer_strain});
     if (series_ && p.step >= next_vtk_) {
       series_->write(lat, radius_);
       next_vtk_ = p.step + vtk_every_;
