@@ -8,11 +8,11 @@ usage: report_lattice_energetics.py [--group] RUN_DIR [RUN_DIR ...]
 Each RUN_DIR is the --out of a cylinder_tension run: its summary.json, stress_strain.csv
 and damage_0.csv (the damage snapshot at 95% of the peak, past it). Prints a markdown
 table with, per run: lattice, energy scaling, effects, elements, seed, peak stress,
-G_f over the whole curve (the run's Gf_J_m2), G_f up to half the peak on the way down,
+the non-damageable end layers' ramp (--protected-ends, mm), G_f over the whole curve (the run's Gf_J_m2), G_f up to half the peak on the way down,
 the stress at 4 x the peak strain over the peak, the share of beams damaged
 (D > 0) at 95% of the peak, the dissipated energy's mode I* share, the beams raised to
 the snap-back bound, the largest energy-balance error, and the run's wall time.
---group adds, per (lattice, scaling, effects, elements), the mean and the range over
+--group adds, per (lattice, scaling, effects, protected ends, elements), the mean and the range over
 the seeds of the peak and of G_f.
 """
 import csv
@@ -61,6 +61,7 @@ def row(d):
         "lattice": s.get("lattice", "voronoi"),
         "scaling": s.get("energy_scaling", "eq8"),
         "effects": s.get("effects", "all"),
+        "protected": s.get("protected_ends_m", 0.0),
         "elements": s["elements"],
         "seed": s["options"]["seed"],
         "peak": peak / 1e6,
@@ -88,28 +89,29 @@ def main(argv):
         print(__doc__)
         return 1
     rows = [row(d) for d in dirs]
-    print("| lattice | G_f,I* | effects | elements | seed | peak (MPa) | G_f (J/m^2) | G_f to half the peak |"
+    print("| lattice | G_f,I* | effects | protected ends (mm) | elements | seed | peak (MPa) | G_f (J/m^2) | G_f to half the peak |"
           " stress at 4 x peak strain / peak | damaged at 95% | mode I* share | raised / beams |"
           " balance error | complete failure | wall (s) |")
-    print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|")
+    print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|")
     for r in rows:
-        print(f"| {r['lattice']} | {r['scaling']} | {r['effects']} | {r['elements']} | {r['seed']} | "
+        print(f"| {r['lattice']} | {r['scaling']} | {r['effects']} | {1e3 * r['protected']:g} | {r['elements']} | {r['seed']} | "
               f"{fmt(r['peak'], '.3f')} | {fmt(r['Gf'], '.1f')} | {fmt(r['Gf_half'], '.1f')} | "
               f"{fmt(r['tail'], '.3f')} | {fmt(r['damaged'], '.3f')} | {fmt(r['mode_I'], '.3f')} | "
               f"{r['raised']} / {r['beams']} | {fmt(r['error'], '.2%')} | {'yes' if r['failed'] else 'no'} | "
               f"{fmt(r['wall'], '.0f')} |")
     if group:
-        keys = sorted({(r["lattice"], r["scaling"], r["effects"], r["elements"]) for r in rows})
+        key = lambda r: (r["lattice"], r["scaling"], r["effects"], r["protected"], r["elements"])
+        keys = sorted({key(r) for r in rows})
         print()
-        print("| lattice | G_f,I* | effects | elements | seeds | peak mean (MPa) | peak range |"
+        print("| lattice | G_f,I* | effects | protected ends (mm) | elements | seeds | peak mean (MPa) | peak range |"
               " G_f mean (J/m^2) | G_f range | G_f to half the peak, mean |")
-        print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|")
+        print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
         for k in keys:
-            g = [r for r in rows if (r["lattice"], r["scaling"], r["effects"], r["elements"]) == k]
+            g = [r for r in rows if key(r) == k]
             pk = np.array([r["peak"] for r in g])
             gf = np.array([r["Gf"] for r in g])
             gh = np.array([r["Gf_half"] for r in g])
-            print(f"| {k[0]} | {k[1]} | {k[2]} | {k[3]} | {len(g)} | {pk.mean():.3f} | "
+            print(f"| {k[0]} | {k[1]} | {k[2]} | {1e3 * k[3]:g} | {k[4]} | {len(g)} | {pk.mean():.3f} | "
                   f"{pk.min():.3f}-{pk.max():.3f} | {gf.mean():.1f} | {gf.min():.1f}-{gf.max():.1f} | "
                   f"{np.nanmean(gh):.1f} |")
     return 0
