@@ -55,7 +55,8 @@ int main(int argc, char** argv) {
     for (int k = 0; k < seeds; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
       const dbm::lattice::specimen_options so =
-          dbm::examples::specimen_options_of(opt.seed + std::uint64_t(k), elements, 0.6, lattice);
+          dbm::examples::specimen_options_of(opt.seed + std::uint64_t(k), elements,
+                                             dbm::lattice::specimen_options{}.r_mu, lattice);
       const auto s = dbm::lattice::build_specimen(dbm::lattice::cylinder{0.035, 0.070}, so);
       const auto c = dbm::lattice::calibrate_elastic(s, E_target, nu_target, nu_mu);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

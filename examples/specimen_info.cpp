@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
   CLI::App app{"dbm specimen lattice: counts, diagnostics, time step, VTK"};
   dbm::examples::common_options opt;
   dbm::examples::add_common_options(app, opt, "results/specimen", "1700 elements");
-  std::string shape = "cylinder", scaling = "eq8";
+  std::string shape = "cylinder";
   double r_mu = 0.6, E_mu = 100e9, nu_mu = 0.3, G_f = 50, eps_e = 8e-5, alpha = 8;
   dbm::examples::lattice_cli_options lattice;
   bool vtk = false;
@@ -72,14 +72,13 @@ int main(int argc, char** argv) {
   dbm::examples::add_lattice_options(app, lattice);
   app.add_flag("--vtk", vtk, "write DIR/specimen_elements.vtp and DIR/specimen_beams.vtp");
   CLI11_PARSE(app, argc, argv);
-  scaling = lattice.energy_scaling;
+  const std::string& scaling = lattice.energy_scaling;
   try {
     dbm::examples::summary sum;
     sum.set_options(opt);
     const double drop = lattice.drop_faces;
-    lt::specimen_options so = dbm::examples::specimen_options_of(
+    const lt::specimen_options so = dbm::examples::specimen_options_of(
         opt.seed, opt.elements > 0 ? opt.elements : (opt.quick ? 1700 : 5700), r_mu, lattice);
-    so.fracture_energy = scaling == "eq8" ? lt::energy_scaling::eq8 : lt::energy_scaling::voronoi_face;
     const auto t0 = std::chrono::steady_clock::now();
     const auto s = shape == "cylinder" ? lt::build_specimen(lt::cylinder{0.035, 0.070}, so)
                    : shape == "prism"  ? lt::build_specimen(lt::prism{0.07, 0.07, 0.07}, so)
@@ -164,7 +163,6 @@ int main(int argc, char** argv) {
     sum.set("build_s", build_s).set("r_mu", r_mu).set("E_mu_Pa", E_mu).set("nu_mu", nu_mu);
     sum.set("G_f_I_J_m2", G_f).set("eps_e_I", eps_e).set("alpha", alpha);
     dbm::examples::set_lattice_summary(sum, s);
-    sum.set("energy_scaling", scaling);
     nlohmann::json small = nlohmann::json::array(), large = nlohmann::json::array(),
                    planes = nlohmann::json::array();
     for (const auto& f : g.small) small.push_back({{"fraction", f.fraction}, {"count", f.count}, {"share", f.share}});

@@ -1,12 +1,16 @@
 // Test helpers shared by the suites: one tolerance check that prints names and
-// values, ulp distances, and parameter sweeps over the three regimes.
+// values, ulp distances, parameter sweeps over the three regimes, and the name of
+// the parameter a call rejects.
 #pragma once
+
+#include <dbm/error.hpp>
 
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -63,6 +67,18 @@ bool all_finite(std::initializer_list<T> xs) {
 enum class regime { zero, tiny, random };
 inline const char* name(regime r) {
   return r == regime::zero ? "zero" : r == regime::tiny ? "1e-8" : "random";
+}
+
+/// Name of the parameter the call rejects with dbm::parameter_error ("" when it
+/// throws nothing); its message in *message when given.
+inline std::string rejected(const std::function<void()>& f, std::string* message = nullptr) {
+  try {
+    f();
+  } catch (const dbm::parameter_error& e) {
+    if (message) *message = e.what();
+    return e.name();
+  }
+  return "";
 }
 
 }  // namespace dbm_test

@@ -33,15 +33,7 @@ specimen_options with(int elements, std::uint64_t seed = 1, double drop = 0) {
   return o;
 }
 
-std::string rejected(const std::function<void()>& f, std::string* message = nullptr) {
-  try {
-    f();
-  } catch (const dbm::parameter_error& e) {
-    if (message) *message = e.what();
-    return e.name();
-  }
-  return "";
-}
+using dbm_test::rejected;
 
 bool same_double(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 

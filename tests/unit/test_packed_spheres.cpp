@@ -29,15 +29,7 @@ specimen_options packed(int elements, std::uint64_t seed = 1) {
   return o;
 }
 
-std::string rejected(const std::function<void()>& f, std::string* message = nullptr) {
-  try {
-    f();
-  } catch (const dbm::parameter_error& e) {
-    if (message) *message = e.what();
-    return e.name();
-  }
-  return "";
-}
+using dbm_test::rejected;
 
 // Every property the builder promises, from the definitions.
 void check_packing(const specimen& s, const specimen_options& o, double shape_volume,

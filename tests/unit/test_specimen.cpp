@@ -290,16 +290,7 @@ bool same_bits(const specimen& a, const specimen& b) {
          std::memcmp(&a.min_distance, &b.min_distance, sizeof(double)) == 0;
 }
 
-// Name of the parameter the call rejects ("" when it throws nothing).
-std::string rejected(const std::function<void()>& f, std::string* message = nullptr) {
-  try {
-    f();
-  } catch (const dbm::parameter_error& e) {
-    if (message) *message = e.what();
-    return e.name();
-  }
-  return "";
-}
+using dbm_test::rejected;
 
 // Carpiuc-like plates (paper 4): 100 mm square, 15 mm thick.
 plate square_plate(std::vector<notch> notches) { return plate{0.1, 0.1, 0.015, std::move(notches)}; }

@@ -244,30 +244,25 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
   const auto start = std::chrono::steady_clock::now();
   lt::material m{o.E_mu, o.nu_mu, dbm::make_damage_parameters(o.G_f, o.eps_e, o.alpha)};
   m.snap_back = lt::snap_back_policy::raise_energy;
-  // The specimen's fracture-energy scaling, through the per-beam energies
-  // (lattice::fracture_energy_factor; 1 for eq 8).
-  const lt::beam_damage_map per_beam = [&s](int k, const lt::beam_damage& d) {
-    lt::beam_damage own = d;
-    own.damage.G_f_I *= lt::fracture_energy_factor(s, k);
-    return own;
-  };
-  // Non-damageable end layers: F_D from the beam midpoint's distance to the
-  // nearer end face.
-  const double layer = o.end_depth * s.min_distance;
-  const lt::beam_damage_map protected_map = [&s, &o, layer, per_beam](int k, const lt::beam_damage& d) {
-    lt::beam_damage own = per_beam(k, d);
-    const auto& b = s.beams[std::size_t(k)];
-    const double z = 0.5 * (s.position[b.i].z() + s.position[b.j].z());
-    const double t = std::clamp((std::min(z, o.length - z) - layer) / o.protected_ends, 0.0, 1.0);
-    own.factor = t * t * (3 - 2 * t);
-    return own;
-  };
+  // Per-beam energies and damage factors, when the specimen's fracture-energy
+  // scaling is not eq 8 (lattice::fracture_energy_factor) or the end layers are
+  // protected (F_D from the beam midpoint's distance to the nearer end face).
   if (o.protected_ends > 0 && !Model::damage_factor)
     throw parameter_error("protected_ends", o.protected_ends, "0 (the model has no effect::damage_factor)");
-  lt::integrator<T, Model> lat(s, m, o.dt_ratio,
-                               o.protected_ends > 0 ? protected_map
-                               : s.fracture_energy == lt::energy_scaling::eq8 ? lt::beam_damage_map{}
-                                                                              : per_beam);
+  const double layer = o.end_depth * s.min_distance;
+  const lt::beam_damage_map per_beam = [&s, &o, layer](int k, const lt::beam_damage& d) {
+    lt::beam_damage own = d;
+    own.damage.G_f_I *= lt::fracture_energy_factor(s, k);
+    if (o.protected_ends > 0) {
+      const auto& b = s.beams[std::size_t(k)];
+      const double z = 0.5 * (s.position[b.i].z() + s.position[b.j].z());
+      const double t = std::clamp((std::min(z, o.length - z) - layer) / o.protected_ends, 0.0, 1.0);
+      own.factor = t * t * (3 - 2 * t);
+    }
+    return own;
+  };
+  const bool own_beams = o.protected_ends > 0 || s.fracture_energy != lt::energy_scaling::eq8;
+  lt::integrator<T, Model> lat(s, m, o.dt_ratio, own_beams ? per_beam : lt::beam_damage_map{});
   if constexpr (Model::damping) lat.set_damping(o.damping);
   else if (o.damping > 0) throw parameter_error("damping", o.damping, "0 (the model has no effect::damping)");
   if (o.checkpoint_every > 0) lat.set_checkpoint(o.checkpoint_path, o.checkpoint_every);
@@ -297,9 +292,10 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
       for (lt::dof d : {lt::dof::x, lt::dof::y, lt::dof::rx, lt::dof::ry, lt::dof::rz})
         lat.impose_velocity(g, d, 0.0);
 
-  auto mean_z = [&](const std::vector<int>& g) {
+  // Mean height of a group of elements, at rest (s.position) or now (lat.positions()).
+  auto mean_z = [](const auto& position, const std::vector<int>& g) {
     double z = 0;
-    for (int i : g) z += s.position[i].z();
+    for (int i : g) z += double(position[std::size_t(i)].z());
     return z / double(g.size());
   };
   // The extensometer's two slabs.
@@ -310,12 +306,7 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
   }
   if (slab_low.empty() || slab_high.empty())
     throw parameter_error("elements", s.element_count(), "enough elements for the extensometer's slabs");
-  auto current_mean_z = [&](const std::vector<int>& g) {
-    double z = 0;
-    for (int i : g) z += double(lat.positions()[std::size_t(i)].z());
-    return z / double(g.size());
-  };
-  const double extensometer_base = current_mean_z(slab_high) - current_mean_z(slab_low);
+  const double extensometer_base = mean_z(lat.positions(), slab_high) - mean_z(lat.positions(), slab_low);
   cylinder_test_result r;
   r.elements = s.element_count();
   r.beams = s.beam_count();
@@ -323,7 +314,7 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
   r.coordination = s.mean_coordination();
   r.min_distance = s.min_distance;
   r.section_area = s.section_area;
-  r.gauge = mean_z(top) - mean_z(bottom);
+  r.gauge = mean_z(s.position, top) - mean_z(s.position, bottom);
   r.dt = double(lat.dt());
   r.dt_crit = double(lat.dt_crit());
   r.beam_midpoint.reserve(s.beams.size());
@@ -360,7 +351,8 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
     p.strain = p.displacement / r.gauge;
     p.broken = lat.broken_count();
     p.leg = leg;
-    p.extensometer_strain = (current_mean_z(slab_high) - current_mean_z(slab_low)) / extensometer_base - 1;
+    p.extensometer_strain =
+        (mean_z(lat.positions(), slab_high) - mean_z(lat.positions(), slab_low)) / extensometer_base - 1;
     p.energy = lat.energy();
     const double dW = 0.5 * (p.stress + last_stress) * (p.displacement - last_u);
     if (leg == 0 && o.program != loading_program::compression) r.Gf += dW;
