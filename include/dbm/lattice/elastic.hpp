@@ -77,6 +77,36 @@ inline Eigen::Matrix<double, 12, 12> beam_stiffness(const damaging_beam<double>&
   return K;
 }
 
+/// Refuses, naming the quantity, a lattice the static test cannot read: fewer
+/// than two elements, element radii not one per element, non-finite centres,
+/// a beam whose ends are out of range or coincide, a non-positive element or
+/// beam radius where it is used, and a non-positive section or boundary layer.
+template <class Specimen>
+void require_lattice(const Specimen& s, double r_mu) {
+  const int n = static_cast<int>(s.position.size());
+  if (n < 2) throw parameter_error("elements", n, ">= 2", "is too small a lattice");
+  if (r_mu > 0 && s.radius.size() != s.position.size())
+    throw parameter_error("element radii", double(s.radius.size()),
+                          "one per element (" + std::to_string(n) + ")");
+  for (int i = 0; i < n; ++i)
+    if (!s.position[i].allFinite())
+      throw parameter_error("position of element " + std::to_string(i), s.position[i].norm(), "finite");
+  for (std::size_t k = 0; k < s.beams.size(); ++k) {
+    const auto& b = s.beams[k];
+    const std::string name = "beam " + std::to_string(k);
+    if (b.i < 0 || b.i >= n || b.j < 0 || b.j >= n || b.i == b.j)
+      throw parameter_error(name + " element index", double(b.i < 0 || b.i >= n ? b.i : b.j),
+                            "two different elements in [0, " + std::to_string(n) + ")");
+    const double r = beam_radius(s, b, r_mu);
+    if (!(r > 0) || !std::isfinite(r))
+      throw parameter_error(name + " radius", r,
+                            r_mu > 0 ? "finite and > 0 (r_mu x the mean of its elements' radii)"
+                                     : "finite and > 0");
+  }
+  dbm::detail::require_positive("section_area", s.section_area);
+  dbm::detail::require_positive("min_distance (boundary layer)", s.min_distance);
+}
+
 /// Whether s is a 2D scene: its `planar` member when it has one.
 template <class Specimen>
 auto is_planar(const Specimen& s, int) -> decltype(bool(s.planar)) {
@@ -89,18 +119,37 @@ bool is_planar(const Specimen&, long) {
 
 }  // namespace detail
 
-/// Static small-strain tension along z of the lattice of specimen s (anything
-/// with position, radius (element radii), beams{i, j, A_voronoi, radius},
-/// min_distance, section_area), beams of modulus E_mu and Poisson ratio nu_mu.
-/// Beam radius r_mu (R_i + R_j) / 2 when r_mu > 0, else the specimen's own.
+/// A host's own lattice as the static test and the calibration read it: fill
+/// it from the host's elements and bonds (the reference builder's specimen has
+/// the same members, and any struct with them works). The test pulls along z:
+/// a host turns its lattice so that the loading axis is z.
+struct lattice_geometry {
+  struct bond {
+    int i, j;          ///< element indices, i != j
+    double A_voronoi;  ///< the shared face's area (not used by the elastic response)
+    double radius;     ///< the beam's radius, used when r_mu <= 0
+  };
+  std::vector<Eigen::Vector3d> position;  ///< element centres (m)
+  std::vector<double> radius;              ///< element radii R_i (m): beam radius r_mu (R_i + R_j) / 2
+  std::vector<bond> beams;
+  double min_distance = 0;  ///< thickness of the bottom and top layers the test holds (m)
+  double section_area = 0;  ///< area of the section normal to z (m^2): E_M = reaction / area / strain
+};
+
+/// Static small-strain tension along z of the lattice of specimen s (a
+/// lattice_geometry, the builder's specimen, or anything with position, radius
+/// (element radii), beams{i, j, A_voronoi, radius}, min_distance, section_area),
+/// beams of modulus E_mu and Poisson ratio nu_mu. Beam radius r_mu (R_i + R_j) / 2
+/// when r_mu > 0, else each beam's own. Throws parameter_error for a lattice
+/// detail::require_lattice refuses.
 template <class Specimen>
 elastic_response elastic_tension(const Specimen& s, double E_mu, double nu_mu, double r_mu = -1,
                                  double strain = 1e-6) {
   dbm::detail::require_positive("E_mu", E_mu);
   dbm::detail::require_open_interval("nu_mu", nu_mu, -1.0, 0.5);
   dbm::detail::require_positive("strain", strain);
+  detail::require_lattice(s, r_mu);
   const int n = static_cast<int>(s.position.size());
-  if (n < 2) throw parameter_error("elements", n, ">= 2", "is too small a lattice");
   using Sp = Eigen::SparseMatrix<double>;
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(s.beams.size() * 144);
@@ -230,7 +279,8 @@ struct calibration {
 
 /// Finds r_mu giving the target macro Poisson ratio (nu_M does not depend on
 /// E_mu), then E_mu giving the target macro modulus (E_M is linear in E_mu),
-/// on the lattice of specimen s with micro Poisson ratio nu_mu (paper: 0.3).
+/// on the lattice of specimen s (a host's lattice_geometry or the builder's
+/// specimen) with micro Poisson ratio nu_mu (paper: 0.3).
 /// r_mu is searched in [r_lo, r_hi] by bracketed secant steps (Illinois) to
 /// |nu_M - target| <= nu_tolerance; throws parameter_error if the target is not
 /// bracketed there (nu_M decreases as the beams thicken).
