@@ -10,8 +10,11 @@ and damage_0.csv (the damage snapshot at 95% of the peak, past it). Prints a mar
 table with, per run: lattice, energy scaling, effects, elements, seed, peak stress,
 the non-damageable end layers' ramp (--protected-ends, mm), G_f over the whole curve (the run's Gf_J_m2), G_f up to half the peak on the way down,
 the stress at 4 x the peak strain over the peak, the share of beams damaged
-(D > 0) at 95% of the peak, the dissipated energy's mode I* share, the beams raised to
-the snap-back bound, the largest energy-balance error, and the run's wall time.
+(D > 0) at 95% of the peak, the dissipated energy's axial (I*) share (dD times the
+axial energy: dissipated_mode_I_J), the beams raised to the snap-back bound, the largest
+energy-balance error, and the run's wall time. Runs made with --dissipation-split get a
+table of their own: the dissipated energy by what was released (axial; bending and
+shear; torsion) and by eq 12's mode I*/II* weights, as shares of the whole.
 --group adds, per (lattice, scaling, effects, protected ends, elements), the mean and the range over
 the seeds of the peak and of G_f.
 """
@@ -75,6 +78,8 @@ def row(d):
         "error": s["max_energy_error"],
         "failed": s.get("failed", False),
         "wall": s.get("run_wall_s", float("nan")),
+        "split": s.get("dissipation_split"),
+        "dir": d,
     }
 
 
@@ -90,7 +95,7 @@ def main(argv):
         return 1
     rows = [row(d) for d in dirs]
     print("| lattice | G_f,I* | effects | protected ends (mm) | elements | seed | peak (MPa) | G_f (J/m^2) | G_f to half the peak |"
-          " stress at 4 x peak strain / peak | damaged at 95% | mode I* share | raised / beams |"
+          " stress at 4 x peak strain / peak | damaged at 95% | axial (I*) share | raised / beams |"
           " balance error | complete failure | wall (s) |")
     print("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|")
     for r in rows:
@@ -99,6 +104,19 @@ def main(argv):
               f"{fmt(r['tail'], '.3f')} | {fmt(r['damaged'], '.3f')} | {fmt(r['mode_I'], '.3f')} | "
               f"{r['raised']} / {r['beams']} | {fmt(r['error'], '.2%')} | {'yes' if r['failed'] else 'no'} | "
               f"{fmt(r['wall'], '.0f')} |")
+    split = [r for r in rows if r["split"]]
+    if split:
+        print()
+        print("| run | elements | effects | protected ends (mm) | dissipated (J) | axial | bending and shear | torsion |"
+              " eq 12 mode I* | eq 12 mode II* |")
+        print("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|")
+        for r in split:
+            d = r["split"]
+            tot = d["axial_J"] + d["bending_shear_J"] + d["torsion_J"]
+            sh = lambda k: fmt(d[k] / tot if tot > 0 else float("nan"), ".3f")
+            print(f"| {r['dir']} | {r['elements']} | {r['effects']} | {1e3 * r['protected']:g} | {tot:.4g} | "
+                  f"{sh('axial_J')} | {sh('bending_shear_J')} | {sh('torsion_J')} | {sh('eq12_mode_I_J')} | "
+                  f"{sh('eq12_mode_II_J')} |")
     if group:
         key = lambda r: (r["lattice"], r["scaling"], r["effects"], r["protected"], r["elements"])
         keys = sorted({key(r) for r in rows})

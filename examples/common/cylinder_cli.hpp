@@ -26,6 +26,9 @@ inline void add_cylinder_options(CLI::App& app, cylinder_test_options& o) {
   app.add_option("--end-depth", o.end_depth,
                  "end groups: elements within this many minimum distances of the end faces")
       ->capture_default_str()->check(CLI::Range(0.5, 10.0));
+  app.add_flag("--dissipation-split", o.dissipation_split,
+               "book the dissipated energy by what was released (axial; bending and shear; torsion) and by "
+               "eq 12's mode I*/II* weights, into summary.json (a serial diagnostic: slower)");
 }
 
 /// The lattice's options beyond cylinder_test_options (dbm/lattice/specimen.hpp):
@@ -129,6 +132,12 @@ inline void set_cylinder_summary(summary& sum, const cylinder_test_options& o, c
                                      {"dissipated_mode_I_J", e.dissipated_mode_I},
                                      {"dissipated_mode_II_J", e.dissipated_mode_II},
                                      {"external_work_J", e.external_work}});
+    if (e.dissipation_split.on) {
+      const auto& d = e.dissipation_split;
+      sum.set("dissipation_split", nlohmann::json{{"axial_J", d.axial}, {"bending_shear_J", d.bending_shear},
+                                                  {"torsion_J", d.torsion}, {"eq12_mode_I_J", d.eq12_mode_I},
+                                                  {"eq12_mode_II_J", d.eq12_mode_II}});
+    }
   }
   nlohmann::json snaps = nlohmann::json::array();
   for (std::size_t k = 0; k < r.snapshots.size(); ++k) {

@@ -471,3 +471,47 @@ TEST_CASE("a damaged lattice held under constant load: no drift of D, no growth 
   CHECK(e1.dissipated == e0.dissipated);
   CHECK(e1.external_work == e0.external_work);  // the supports are at rest
 }
+
+TEST_CASE_TEMPLATE("the dissipation split: by what was released and by eq 12's weights", T, float, double) {
+  // Pulled, sheared and twisted to rupture, so that every part is released.
+  const dbm_test::grid_lattice g(3, 3, 6);
+  auto run = [&](bool split) {
+    dbm::lattice::integrator<T> lat(g, concrete(), 0.2);
+    const auto [bottom, top] = tension(lat, g, 1.0);
+    lat.impose_velocity(top, dof::x, 0.5);
+    lat.impose_velocity(top, dof::rz, 300.0);
+    lat.set_dissipation_split(split);
+    while (lat.broken_count() < 20 && lat.steps() < 100000) lat.run(50);
+    REQUIRE(lat.broken_count() >= 20);
+    return std::make_pair(lat.energy(), lat.positions());
+  };
+  const auto [e, x] = run(true);
+  const auto [e_off, x_off] = run(false);
+  // A diagnostic: the run is the same to the bit.
+  CHECK(x == x_off);
+  CHECK(e.dissipated == e_off.dissipated);
+  CHECK(e.dissipation_split.on);
+  CHECK_FALSE(e_off.dissipation_split.on);
+  CHECK(e_off.dissipation_split.total() == 0);
+  const auto& s = e.dissipation_split;
+  CAPTURE(s.axial);
+  CAPTURE(s.bending_shear);
+  CAPTURE(s.torsion);
+  CAPTURE(s.eq12_mode_I);
+  CAPTURE(s.eq12_mode_II);
+  MESSAGE("released: axial " << s.axial / s.total() << ", bending and shear " << s.bending_shear / s.total()
+                             << ", torsion " << s.torsion / s.total() << "; eq 12: mode I* "
+                             << s.eq12_mode_I / s.total());
+  CHECK(s.axial > 0);
+  CHECK(s.bending_shear > 0);
+  CHECK(s.torsion > 0);
+  CHECK(s.eq12_mode_I > 0);
+  CHECK(s.eq12_mode_II > 0);
+  // The same energy as the kernel booked: its axial part is dissipated_I, the
+  // rest dissipated_II (the kernel sums per beam in T, the split in double).
+  const double tol = std::is_same_v<T, float> ? 1e-4 : 1e-9;
+  DBM_CHECK_CLOSE(s.total(), e.dissipated, tol, 0);
+  DBM_CHECK_CLOSE(s.axial, e.dissipated_mode_I, tol, 0);
+  DBM_CHECK_CLOSE(s.bending_shear + s.torsion, e.dissipated_mode_II, tol, 0);
+  DBM_CHECK_CLOSE(s.eq12_mode_I + s.eq12_mode_II, s.total(), 1e-12, 0);
+}

@@ -86,9 +86,22 @@ enum class dof : int { x = 0, y = 1, z = 2, rx = 3, ry = 4, rz = 5 };
 struct energies {
   double kinetic = 0, elastic = 0, dissipated = 0, damping = 0, external_work = 0;
   double initial = 0;  ///< kinetic + elastic at construction
-  /// dissipated split by the pseudo mode that drove the damage (the beams'
-  /// dissipated_I and dissipated_II, paper eq 12's weights).
+  /// dissipated split by the deformation whose energy the damage released:
+  /// the beams' dissipated_I (dD times the undamaged axial energy, mode I*'s
+  /// elongation) and dissipated_II (dD times the bending, shear and torsion
+  /// energy, the deformations of mode II*).
   double dissipated_mode_I = 0, dissipated_mode_II = 0;
+  /// With integrator::set_dissipation_split(true) (split true): dissipated again,
+  /// by what was released (axial; bending and shear; torsion) and by eq 12's
+  /// weights (the mode I* and II* terms of G~_f at the mixity of each beam's
+  /// step, G~_f,I / G~_f and G~_f,II / G~_f of its dD psi_0). Booked from the
+  /// start of the split on; zero otherwise.
+  struct split {
+    bool on = false;
+    double axial = 0, bending_shear = 0, torsion = 0;  ///< by what was released
+    double eq12_mode_I = 0, eq12_mode_II = 0;         ///< by eq 12's weights
+    double total() const { return axial + bending_shear + torsion; }
+  } dissipation_split;
   double balance() const { return kinetic + elastic + dissipated + damping - external_work - initial; }
   /// |balance()| over the energy supplied so far (external work plus the
   /// initial energy), 0 before any: the measure every example reports (its
@@ -412,6 +425,7 @@ public:
     e.dissipated = dis_I + dis_II;
     e.dissipated_mode_I = dis_I;
     e.dissipated_mode_II = dis_II;
+    e.dissipation_split = split_;
     e.damping = damping_work_;
     e.external_work = external_work_;
     e.initial = initial_energy_;
@@ -447,6 +461,18 @@ public:
   /// inverses, the support mask and the gather offset.
   static constexpr std::size_t bytes_per_element() {
     return 5 * sizeof(vec3<T>) + sizeof(Eigen::Quaternion<T>) + 4 * sizeof(T) + 1 + sizeof(int);
+  }
+
+  /// Books, from now on and while on, the dissipated energy split by what was
+  /// released and by eq 12's weights (energies::dissipation_split): after each
+  /// beam loop, every beam whose D grew is evaluated once more (update_beam on
+  /// a copy, the same element states) for its undamaged energy by part and its
+  /// mixed mode. A diagnostic: serial, about one one-beam update per damaging
+  /// beam and step; it changes no result (tested bit for bit) and is not kept
+  /// in checkpoints. Without effect::damage nothing is dissipated.
+  void set_dissipation_split(bool on) {
+    split_.on = on;
+    if (on) omd_before_.assign(arrays_.one_minus_D.begin(), arrays_.one_minus_D.end());
   }
 
   /// Beams whose fracture energy was raised by snap_back_policy::raise_energy.
@@ -650,8 +676,33 @@ public:
 
 private:
   void compute_forces() {
+    if constexpr (Model::damage)
+      if (split_.on) std::copy(arrays_.one_minus_D.begin(), arrays_.one_minus_D.end(), omd_before_.begin());
     beam_phase();
+    if constexpr (Model::damage)
+      if (split_.on) book_dissipation_split();
     gather_phase();
+  }
+
+  /// The split of this step's dissipation (set_dissipation_split): the kernel
+  /// booked dD psi_0 per beam; here psi_0 by part and the mixed mode of the same
+  /// kinematics, from the one-beam entry point of the same kernel.
+  void book_dissipation_split() {
+    const int nb = beam_count();
+    for (int k = 0; k < nb; ++k) {
+      const double dD = double(omd_before_[std::size_t(k)]) - double(arrays_.one_minus_D[std::size_t(k)]);
+      if (!(dD > 0)) continue;
+      damaging_beam<T> copy = beams_[std::size_t(k)];  // its constants; the state is not read for these
+      const auto r = update_beam<Model>(copy, state(copy.bond.i), state(copy.bond.j));
+      const double axial = double(r.undamaged_energy.axial), bending = double(r.undamaged_energy.bending),
+                   torsion = double(r.undamaged_energy.torsion), G = double(r.mixed.fracture_energy);
+      split_.axial += dD * axial;
+      split_.bending_shear += dD * bending;
+      split_.torsion += dD * torsion;
+      const double w_I = G > 0 ? double(r.mixed.fracture_energy_I) / G : 1.0;
+      split_.eq12_mode_I += dD * (axial + bending + torsion) * w_I;
+      split_.eq12_mode_II += dD * (axial + bending + torsion) * (1 - w_I);
+    }
   }
 
   void drift() {
@@ -735,6 +786,8 @@ private:
   long checkpoint_every_ = 0, checkpoint_step_ = -1;
   int parallel_threshold_ = 2048;
   int raised_beams_ = 0;
+  energies::split split_;        ///< set_dissipation_split's booking
+  std::vector<T> omd_before_;     ///< 1 - D before the beam loop, while the split is on
 };
 
 }  // namespace lattice

@@ -109,6 +109,9 @@ struct cylinder_test_options {
   /// length (m) beyond; 0 (default): F_D = 1 everywhere.  Needs a Model with
   /// effect::damage_factor.
   double protected_ends = 0;
+  /// Book the dissipation split by what was released and by eq 12's weights
+  /// (integrator::set_dissipation_split; in every curve point's energies).
+  bool dissipation_split = false;
   long samples = 2000;  ///< about this many points of the curve per max_strain
   /// Damage snapshots past the peak, at these fractions of the peak stress
   /// (paper Fig. 8 points a-c); one more at the end (point d).
@@ -266,6 +269,7 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
   if constexpr (Model::damping) lat.set_damping(o.damping);
   else if (o.damping > 0) throw parameter_error("damping", o.damping, "0 (the model has no effect::damping)");
   if (o.checkpoint_every > 0) lat.set_checkpoint(o.checkpoint_path, o.checkpoint_every);
+  lat.set_dissipation_split(o.dissipation_split);
 
   std::vector<int> bottom, top;
   for (int i = 0; i < s.element_count(); ++i) {
