@@ -160,7 +160,7 @@ TEST_CASE("calibration on a host's own lattice (lattice_geometry, no builder)") 
   DBM_CHECK_CLOSE(rt.E_macro, r.E_macro, 1e-6, 0);
   DBM_CHECK_CLOSE(rt.nu_macro, r.nu_macro, 0, 1e-6);
 
-  // Each beam's own radius (r_mu <= 0): 0.3 x the neighbour distance is r_mu 0.6.
+  // Each beam's own radius (r_mu < 0, the default): 0.3 x the neighbour distance is r_mu 0.6.
   const auto own = dbm::lattice::elastic_tension(g, 1e11, 0.3);
   const auto mu = dbm::lattice::elastic_tension(g, 1e11, 0.3, 0.6);
   DBM_CHECK_CLOSE(own.E_macro, mu.E_macro, 1e-12, 0);
@@ -181,7 +181,12 @@ TEST_CASE("a host's lattice the static test cannot read is refused by name") {
   refused([](auto& g) { g.position[5].x() = std::nan(""); });
   refused([](auto& g) { g.section_area = 0; });
   refused([](auto& g) { g.min_distance = -1; });
-  // Each beam's own radius, when r_mu <= 0.
+  // r_mu = 0 reads the element radii and gives zero beam radii: refused, not read
+  // out of range when the radii are missing.
+  auto z = good;
+  z.radius.clear();
+  CHECK_THROWS_AS(dbm::lattice::elastic_tension(z, 1e11, 0.3, 0.0), dbm::parameter_error);
+  // Each beam's own radius, when r_mu < 0 (the default).
   auto g = good;
   g.beams[2].radius = 0;
   CHECK_THROWS_AS(dbm::lattice::elastic_tension(g, 1e11, 0.3), dbm::parameter_error);

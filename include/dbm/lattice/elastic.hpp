@@ -85,7 +85,8 @@ template <class Specimen>
 void require_lattice(const Specimen& s, double r_mu) {
   const int n = static_cast<int>(s.position.size());
   if (n < 2) throw parameter_error("elements", n, ">= 2", "is too small a lattice");
-  if (r_mu > 0 && s.radius.size() != s.position.size())
+  const bool element_radii = !(r_mu < 0);  // as beam_radius: r_mu (R_i + R_j) / 2
+  if (element_radii && s.radius.size() != s.position.size())
     throw parameter_error("element radii", double(s.radius.size()),
                           "one per element (" + std::to_string(n) + ")");
   for (int i = 0; i < n; ++i)
@@ -100,7 +101,7 @@ void require_lattice(const Specimen& s, double r_mu) {
     const double r = beam_radius(s, b, r_mu);
     if (!(r > 0) || !std::isfinite(r))
       throw parameter_error(name + " radius", r,
-                            r_mu > 0 ? "finite and > 0 (r_mu x the mean of its elements' radii)"
+                            element_radii ? "finite and > 0 (r_mu x the mean of its elements' radii)"
                                      : "finite and > 0");
   }
   dbm::detail::require_positive("section_area", s.section_area);
@@ -127,7 +128,7 @@ struct lattice_geometry {
   struct bond {
     int i, j;          ///< element indices, i != j
     double A_voronoi;  ///< the shared face's area (not used by the elastic response)
-    double radius;     ///< the beam's radius, used when r_mu <= 0
+    double radius;     ///< the beam's radius, used when r_mu < 0
   };
   std::vector<Eigen::Vector3d> position;  ///< element centres (m)
   std::vector<double> radius;              ///< element radii R_i (m): beam radius r_mu (R_i + R_j) / 2
@@ -140,7 +141,7 @@ struct lattice_geometry {
 /// lattice_geometry, the builder's specimen, or anything with position, radius
 /// (element radii), beams{i, j, A_voronoi, radius}, min_distance, section_area),
 /// beams of modulus E_mu and Poisson ratio nu_mu. Beam radius r_mu (R_i + R_j) / 2
-/// when r_mu > 0, else each beam's own. Throws parameter_error for a lattice
+/// when r_mu >= 0 (0 is refused as a zero radius), else each beam's own. Throws parameter_error for a lattice
 /// detail::require_lattice refuses.
 template <class Specimen>
 elastic_response elastic_tension(const Specimen& s, double E_mu, double nu_mu, double r_mu = -1,
