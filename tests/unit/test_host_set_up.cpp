@@ -232,6 +232,12 @@ TEST_CASE("geometry the scalar type cannot hold is refused at set-up, naming the
   }
 }
 
+// The call a host writes: double literals for float beams. They compile (the
+// point of this test); -Wfloat-conversion, on in this build, would report each.
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wfloat-conversion"
+#endif
 TEST_CASE("float beams are set up from double arguments") {
   const dbm::element_state<float> a{V<float>(0, 0, 0), Q<float>::Identity()};
   const dbm::element_state<float> b{V<float>(1e-3f, 0, 0), Q<float>::Identity()};
@@ -242,6 +248,9 @@ TEST_CASE("float beams are set up from double arguments") {
   const auto p = dbm::make_damage_parameters<float>(60.0, 1e-4, 5.0);
   CHECK(p.eps_e_I == 1e-4f);
 }
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
 
 TEST_CASE("a refused beam's message names its beam and says its prefix and admissible range once") {
   // A long beam on a small face: its mode I* energy is below the elastic energy at the peak.
