@@ -34,7 +34,7 @@ def plot(png, modes):
     edges = [i * 0.005 for i in range(int(LENGTH / 0.005) + 1)]
     fig, ax = plt.subplots(figsize=(6.4, 3.8))
     ax.axvspan(1e3 * LENGTH / 4, 1e3 * 3 * LENGTH / 4, color="0.9", label="middle half")
-    labels = sorted(modes)
+    labels = list(modes)  # in the order of the run directories
     ax.hist([[1e3 * z for z in modes[k]] for k in labels], bins=[1e3 * e for e in edges],
             label=[f"{k} ({len(modes[k])} runs)" for k in labels])
     ax.set_xlim(0, 1e3 * LENGTH)
