@@ -14,3 +14,11 @@ foreach(src IN LISTS DBM_EXAMPLE_SOURCES)
     target_link_libraries(${name} PRIVATE dbm::specimen)
   endif()
 endforeach()
+
+# A run killed with SIGKILL and restarted from its checkpoint writes the
+# uninterrupted run's files (docs/robustness.md, "Restart").
+if(DBM_BUILD_TESTS AND TARGET dbm::specimen)
+  add_test(NAME example_restart_after_kill
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/examples/restart_after_kill.sh
+                   $<TARGET_FILE:cylinder_tension> ${CMAKE_CURRENT_BINARY_DIR}/restart_after_kill)
+endif()

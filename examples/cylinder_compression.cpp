@@ -5,6 +5,7 @@
 // (eq 13-14), which is on.
 //
 //   cylinder_compression [--ends free|clamped] [--end-at F] [cylinder options]
+//                        [--checkpoint-every K] [--restart FILE]
 //                        [--lattice voronoi|packed] [lattice options] [--effects E] [common options]
 //
 // Writes DIR/stress_strain.csv (stress tension positive), DIR/summary.json
@@ -12,7 +13,9 @@
 // ratio), the damage of every beam at four instants past the peak
 // (DIR/damage_<k>.csv, DIR/vtk/damage_<k>_*.vtp).  The run ends when |stress|
 // has fallen to --end-at of the peak past the peak (exit 0), or
-// at --max-strain (exit 2).
+// at --max-strain (exit 2).  With --checkpoint-every K the state every K steps
+// in DIR/checkpoint.bin, from which --restart DIR/checkpoint.bin continues the
+// run (docs/robustness.md, "Restart").
 #include "common/cylinder_cli.hpp"
 
 #include <cstdio>
@@ -25,6 +28,7 @@ int main(int argc, char** argv) {
   ex::cylinder_test_options o;
   o.max_strain = 1e-2;
   ex::add_cylinder_options(app, o);
+  ex::add_checkpoint_options(app, o);
   std::string ends = "free";
   double tensile_peak = 0;
   app.add_option("--ends", ends, "end plates: free (frictionless) or clamped")->capture_default_str()
@@ -44,6 +48,7 @@ int main(int argc, char** argv) {
   o.seed = opt.seed;
   o.program = ex::loading_program::compression;
   try {
+    ex::set_checkpoint_path(o, opt);
     o.ends = ex::parse_end_condition(ends);
     ex::summary sum;
     sum.set_options(opt);

@@ -3,7 +3,7 @@
 //
 //   cylinder_tension [--speed V] [--E-mu PA] [--r-mu R] [--Gf J/m2] [--eps-e E] [--alpha A]
 //                    [--dt-ratio R] [--damping C] [--max-strain S] [--checkpoint-every K]
-//                    [--lattice voronoi|packed] [lattice options] [--effects E]
+//                    [--restart FILE] [--lattice voronoi|packed] [lattice options] [--effects E]
 //                    [--protected-ends L] [common options]
 //
 // Set-up and measurements: include/dbm/verify/cylinder_test.hpp (free ends moving at
@@ -19,7 +19,8 @@
 // curve), the damage of every beam at four instants past the peak (Fig. 8 a-d:
 // DIR/damage_<k>.csv and DIR/vtk/damage_<k>_*.vtp), and with --vtk-every K a VTK
 // series DIR/vtk/lattice_*.vtp with .pvd collections; with --checkpoint-every K
-// the state every K steps in DIR/checkpoint.bin.  Exit status 0 after complete
+// the state every K steps in DIR/checkpoint.bin, from which --restart
+// DIR/checkpoint.bin continues the run (docs/robustness.md, "Restart").  Exit status 0 after complete
 // failure, 2 if --max-strain came first, 1 on an error.
 #include "common/cylinder_cli.hpp"
 
@@ -36,10 +37,7 @@ int run(const dbm::examples::common_options& opt, dbm::examples::cylinder_test_o
   o.elements = opt.elements > 0 ? opt.elements : (opt.quick ? 600 : 5700);
   o.seed = opt.seed;
   o.program = ex::loading_program::tension;
-  if (o.checkpoint_every > 0) {
-    std::filesystem::create_directories(opt.out);
-    o.checkpoint_path = opt.out + "/checkpoint.bin";  // the last finite state: a NaN's error names it
-  }
+  ex::set_checkpoint_path(o, opt);
   const auto s = ex::build_cylinder(o, l);
   ex::file_observer files(opt.out, opt.vtk_every);
   std::printf("cylinder R 35 mm x 70 mm: %d elements, %d beams (coordination %.2f)\n", s.element_count(),
@@ -82,8 +80,7 @@ int main(int argc, char** argv) {
   dbm::examples::lattice_cli_options lattice;
   dbm::examples::add_lattice_options(app, lattice);
   app.add_option("--damping", o.damping, "local numerical damping in [0, 1) (0: off)")->capture_default_str();
-  app.add_option("--checkpoint-every", o.checkpoint_every, "write DIR/checkpoint.bin every K steps")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  dbm::examples::add_checkpoint_options(app, o);
   // The accuracy-cost knobs (docs/accuracy-cost.md): curvilinear rule and scalar type.
   std::string rule = "second_order", precision = "double";
   app.add_option("--rule", rule, "curvilinear rule: second_order (default), gl2, gl3, gl5")

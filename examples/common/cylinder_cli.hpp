@@ -31,6 +31,26 @@ inline void add_cylinder_options(CLI::App& app, cylinder_test_options& o) {
                "eq 12's mode I*/II* weights, into summary.json (a serial diagnostic: slower)");
 }
 
+/// --checkpoint-every K and --restart FILE of the programs that run one test:
+/// the state every K steps in DIR/checkpoint.bin, and a run continued from
+/// such a file (cylinder_test_options::restart_path).
+inline void add_checkpoint_options(CLI::App& app, cylinder_test_options& o) {
+  app.add_option("--checkpoint-every", o.checkpoint_every,
+                 "write the run's state to DIR/checkpoint.bin every K steps (0: never)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--restart", o.restart_path,
+                 "continue the run from this checkpoint (written with --checkpoint-every by a run of the same "
+                 "options; give it the same --out DIR: the curve is rewritten from the start, the VTK files of "
+                 "earlier instants are the interrupted run's)");
+}
+
+/// DIR/checkpoint.bin when checkpoints are on (DIR created).
+inline void set_checkpoint_path(cylinder_test_options& o, const common_options& opt) {
+  if (o.checkpoint_every <= 0) return;
+  std::filesystem::create_directories(opt.out);
+  o.checkpoint_path = opt.out + "/checkpoint.bin";
+}
+
 /// The lattice's options beyond cylinder_test_options (dbm/lattice/specimen.hpp):
 /// which builder, and its options.
 struct lattice_cli_options {
@@ -125,6 +145,8 @@ inline void set_cylinder_summary(summary& sum, const cylinder_test_options& o, c
   sum.set("Gf_J_m2", r.Gf).set("completed", r.completed).set("max_energy_error", r.max_energy_error);
   sum.set("energy_balance_holds", report_energy_balance(r.max_energy_error));
   sum.set("run_wall_s", r.wall_s);
+  if (r.restart_step >= 0)
+    sum.set("restart", nlohmann::json{{"checkpoint", o.restart_path}, {"step", r.restart_step}});
   if (!r.curve.empty()) {
     const auto& e = r.curve.back().energy;
     sum.set("energy", nlohmann::json{{"kinetic_J", e.kinetic}, {"elastic_J", e.elastic},

@@ -18,6 +18,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -76,6 +80,81 @@ const ex::cylinder_test_result& compression_free_seed_1() {
   return r;
 }
 #endif
+
+// ---- restart ---------------------------------------------------------------
+
+/// Keeps a copy of the run's checkpoint file as it is at the first sample where
+/// keep(point) holds (the checkpoint then lies at or before that sample).
+struct checkpoint_copier {
+  std::string from, to;
+  std::function<bool(const ex::curve_point&)> keep;
+  bool copied = false;
+  template <class L, class S>
+  void start(const L&, const S&) {}
+  template <class L>
+  void sample(const L&, const ex::curve_point& p) {
+    if (copied || !keep(p) || !std::filesystem::exists(from)) return;
+    std::filesystem::copy_file(from, to, std::filesystem::copy_options::overwrite_existing);
+    copied = true;
+  }
+  template <class L, class D>
+  void snapshot(const L&, const D&) {}
+  void discard_snapshots() {}
+  template <class L, class R>
+  void resume(const L&, const R&) {}
+};
+
+/// An observer without resume().
+struct cannot_resume {
+  template <class L, class S>
+  void start(const L&, const S&) {}
+  template <class L, class P>
+  void sample(const L&, const P&) {}
+  template <class L, class D>
+  void snapshot(const L&, const D&) {}
+  void discard_snapshots() {}
+};
+
+std::string restart_temp(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("dbm_test_restart_" + name)).string();
+}
+
+/// Every recorded quantity of two runs, bit for bit.
+void require_same_run(const ex::cylinder_test_result& a, const ex::cylinder_test_result& b) {
+  REQUIRE(a.curve.size() == b.curve.size());
+  for (std::size_t k = 0; k < a.curve.size(); ++k) {
+    const auto &p = a.curve[k], &q = b.curve[k];
+    CAPTURE(k);
+    REQUIRE(p.step == q.step);
+    REQUIRE(p.leg == q.leg);
+    REQUIRE(p.broken == q.broken);
+    for (auto [x, y] : {std::pair{p.time, q.time}, {p.strain, q.strain}, {p.stress, q.stress},
+                        {p.displacement, q.displacement}, {p.extensometer_strain, q.extensometer_strain},
+                        {p.energy.kinetic, q.energy.kinetic}, {p.energy.elastic, q.energy.elastic},
+                        {p.energy.dissipated, q.energy.dissipated}, {p.energy.external_work, q.energy.external_work},
+                        {p.energy.dissipated_mode_I, q.energy.dissipated_mode_I},
+                        {p.energy.dissipation_split.axial, q.energy.dissipation_split.axial},
+                        {p.energy.dissipation_split.eq12_mode_II, q.energy.dissipation_split.eq12_mode_II}})
+      REQUIRE(x == y);
+  }
+  REQUIRE(a.snapshots.size() == b.snapshots.size());
+  for (std::size_t k = 0; k < a.snapshots.size(); ++k) {
+    REQUIRE(a.snapshots[k].label == b.snapshots[k].label);
+    REQUIRE(a.snapshots[k].step == b.snapshots[k].step);
+    REQUIRE(a.snapshots[k].D == b.snapshots[k].D);
+    REQUIRE(a.snapshots[k].broken == b.snapshots[k].broken);
+  }
+  CHECK(a.steps == b.steps);
+  CHECK(a.completed == b.completed);
+  CHECK(a.peak_stress == b.peak_stress);
+  CHECK(a.peak_compressive_stress == b.peak_compressive_stress);
+  CHECK(a.Gf == b.Gf);
+  CHECK(a.reversal_strain == b.reversal_strain);
+  CHECK(a.max_energy_error == b.max_energy_error);
+  CHECK(a.E_initial.slope == b.E_initial.slope);
+  CHECK(a.E_unloading.slope == b.E_unloading.slope);
+  CHECK(a.E_compression.slope == b.E_compression.slope);
+}
 
 }  // namespace
 
@@ -286,6 +365,86 @@ TEST_CASE("tension, unloading, compression: closure restores the initial stiffne
 }
 
 #endif  // DBM_CYLINDER_TESTS_SANITIZED
+
+TEST_CASE("restart: a run continued from its checkpoint is the uninterrupted run, bit for bit") {
+  // 80 elements at 400 mm/s (also under the sanitizers); a checkpoint every 50
+  // steps, the copy kept past the peak: the curve, the snapshots and every
+  // result of the continued run are the uninterrupted run's.
+  auto o = small(ex::loading_program::tension, 1);
+  o.elements = 80;
+  o.speed = 0.4;
+  o.checkpoint_every = 50;
+  o.checkpoint_path = restart_temp("tiny.ckpt");
+  const std::string kept = restart_temp("tiny_kept.ckpt");
+  const auto s = ex::build_cylinder(o);
+  double peak = 0;
+  checkpoint_copier copy{o.checkpoint_path, kept, [&peak](const ex::curve_point& p) {
+    peak = std::max(peak, p.stress);
+    return p.stress < 0.8 * peak;
+  }};
+  const auto whole = ex::run_cylinder_test<ex::with_closure>(o, s, copy);
+  REQUIRE(copy.copied);
+  auto again = o;
+  again.restart_path = kept;
+  const auto continued = ex::run_cylinder_test<ex::with_closure>(again, s);
+  MESSAGE("80 elements: continued from step " << continued.restart_step << " of " << whole.steps);
+  CHECK(continued.restart_step > 0);
+  CHECK(continued.restart_step < whole.steps);
+  require_same_run(whole, continued);
+
+  // Refused, naming the file: another run's options, a lattice-only file, an
+  // observer that cannot resume.
+  auto faster = again;
+  faster.speed = 0.5;
+  CHECK_THROWS_WITH_AS(ex::run_cylinder_test<ex::with_closure>(faster, s),
+                       doctest::Contains(("checkpoint '" + kept + "' is of another run: it was written with 'speed").c_str()),
+                       dbm::io_error);
+  auto split = again;
+  split.dissipation_split = true;
+  CHECK_THROWS_WITH_AS(ex::run_cylinder_test<ex::with_closure>(split, s), doctest::Contains("dissipation_split = 0"),
+                       dbm::io_error);
+  CHECK_THROWS_WITH_AS(ex::run_cylinder_test<ex::without_closure>(again, s), doctest::Contains("another"),
+                       dbm::io_error);
+  CHECK_THROWS_WITH_AS(ex::run_cylinder_test<ex::with_closure>(again, s, cannot_resume{}),
+                       doctest::Contains("resume"), dbm::parameter_error);
+  std::filesystem::remove(o.checkpoint_path);
+  std::filesystem::remove(kept);
+}
+
+#ifndef DBM_CYLINDER_TESTS_SANITIZED
+TEST_CASE("restart inside the velocity reversal of tension-unload-compression, dissipation split on") {
+  // The run's phase (leg, the reversal's ramp, the split's booking) is in the
+  // checkpoint: continued from a step inside the 2e-5 s ramp, the run is the
+  // uninterrupted one bit for bit.
+  auto o = small(ex::loading_program::tension_unload_compression);
+  o.max_strain = 1.2e-3;
+  o.dissipation_split = true;
+  o.checkpoint_every = 100;
+  o.checkpoint_path = restart_temp("reversal.ckpt");
+  const std::string kept = restart_temp("reversal_kept.ckpt");
+  const auto s = ex::build_cylinder(o);
+  long reversal_step = -1;
+  checkpoint_copier copy{o.checkpoint_path, kept, [&reversal_step](const ex::curve_point& p) {
+    if (p.leg == 1 && reversal_step < 0) reversal_step = p.step;
+    return reversal_step >= 0 && p.step >= reversal_step + 150;
+  }};
+  const auto whole = ex::run_cylinder_test<ex::with_closure>(o, s, copy);
+  REQUIRE(whole.completed);
+  REQUIRE(copy.copied);
+  auto again = o;
+  again.restart_path = kept;
+  const auto continued = ex::run_cylinder_test<ex::with_closure>(again, s);
+  const double ramp_steps = o.reversal_ramp_s / whole.dt;
+  MESSAGE("reversal at step " << reversal_step << ", ramp " << ramp_steps << " steps; continued from step "
+          << continued.restart_step << " of " << whole.steps);
+  CHECK(continued.restart_step >= reversal_step);
+  CHECK(double(continued.restart_step) < double(reversal_step) + ramp_steps);
+  require_same_run(whole, continued);
+  CHECK(whole.curve.back().energy.dissipation_split.on);
+  std::filesystem::remove(o.checkpoint_path);
+  std::filesystem::remove(kept);
+}
+#endif
 
 }  // TEST_SUITE
 

@@ -11,6 +11,7 @@
 #endif
 
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iterator>
 #include <random>
@@ -415,6 +416,67 @@ TEST_CASE("checkpoints of another version, lattice, or a damaged file are refuse
   CHECK_THROWS_AS(f.load_checkpoint(path), std::runtime_error);
   std::filesystem::remove(path);
   std::filesystem::remove(bad);
+}
+
+TEST_CASE("a checkpoint carries the caller's state; its refusal leaves the integrator as it was") {
+  const dbm_test::grid_lattice g(3, 3, 4);
+  const std::string path = temp_path("extension.ckpt"), plain = temp_path("plain.ckpt");
+  dbm::lattice::integrator<double> a(g, concrete());
+  tension(a, g, 2.0);
+  a.run(100);
+  a.save_checkpoint(path, [](dbm::lattice::checkpoint::writer& w) {
+    w.text("phase two");
+    w.values(std::vector<double>{1.5, -2.0});
+  });
+  a.save_checkpoint(plain);
+  dbm::lattice::integrator<double> b(g, concrete());
+  tension(b, g, 2.0);
+  std::string phase;
+  std::vector<double> values;
+  b.load_checkpoint(path, [&](dbm::lattice::checkpoint::reader& r, const std::string&) {
+    phase = r.text();
+    values = r.values<double>();
+    CHECK(r.done());
+  });
+  CHECK(phase == "phase two");
+  CHECK(values == std::vector<double>{1.5, -2.0});
+  CHECK(b.steps() == 100);
+  CHECK(b.positions() == a.positions());
+  // A file loaded without a reader: the caller's part is skipped.
+  dbm::lattice::integrator<double> c(g, concrete());
+  tension(c, g, 2.0);
+  c.load_checkpoint(path);
+  CHECK(c.positions() == a.positions());
+  // Refusals: a reader for a file without a caller's part; a reader that
+  // refuses; a reader reading past the part's end; the split set otherwise.
+  auto unchanged = [&](const std::function<void(dbm::lattice::integrator<double>&)>& load, const char* why) {
+    dbm::lattice::integrator<double> d(g, concrete());
+    tension(d, g, 2.0);
+    const auto before = d.positions();
+    CHECK_THROWS_WITH_AS(load(d), doctest::Contains(why), dbm::io_error);
+    CHECK(d.steps() == 0);
+    CHECK(d.positions() == before);
+  };
+  const auto any = [](dbm::lattice::checkpoint::reader&, const std::string&) {};
+  unchanged([&](auto& d) { d.load_checkpoint(plain, any); }, "holds the lattice only");
+  unchanged([&](auto& d) {
+    d.load_checkpoint(path, [](dbm::lattice::checkpoint::reader&, const std::string& p) {
+      throw dbm::io_error(dbm::lattice::checkpoint::about(p) + "is of another run");
+    });
+  }, "another run");
+  unchanged([&](auto& d) {
+    d.load_checkpoint(path, [](dbm::lattice::checkpoint::reader& r, const std::string&) {
+      r.text();
+      r.values<double>();
+      r.value<double>();
+    });
+  }, ("checkpoint '" + path + "' ends inside a value").c_str());
+  unchanged([&](auto& d) {
+    d.set_dissipation_split(true);
+    d.load_checkpoint(path);
+  }, "dissipation split off");
+  std::filesystem::remove(path);
+  std::filesystem::remove(plain);
 }
 
 TEST_CASE("a NaN stops the run, naming the step, the element and the last finite state") {

@@ -18,6 +18,8 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 namespace dbm {
 namespace lattice {
@@ -25,8 +27,9 @@ namespace checkpoint {
 
 /// Format version this build writes and reads.  2: the beam state is the
 /// kernel's field list (beam_kernel.hpp), in its order; 3: that list holds the
-/// default closure's onset state.
-inline constexpr std::uint32_t version = 3;
+/// default closure's onset state; 4: the dissipation split's booking, and the
+/// caller's part (integrator::set_checkpoint's extension) after the lattice's.
+inline constexpr std::uint32_t version = 4;
 inline constexpr char magic[8] = {'D', 'B', 'M', 'C', 'K', 'P', 'T', '\0'};
 
 /// FNV-1a, 64 bits.
@@ -42,25 +45,61 @@ struct writer {
   void raw(const void* p, std::size_t n) { bytes.append(static_cast<const char*>(p), n); }
   template <class V>
   void value(const V& v) {
+    static_assert(std::is_trivially_copyable<V>::value, "checkpoint values are raw bytes");
     raw(&v, sizeof v);
+  }
+  /// A size, then the elements (raw bytes).
+  template <class V>
+  void values(const std::vector<V>& v) {
+    static_assert(std::is_trivially_copyable<V>::value, "checkpoint values are raw bytes");
+    value(std::uint64_t(v.size()));
+    raw(v.data(), v.size() * sizeof(V));
+  }
+  void text(const std::string& s) {
+    value(std::uint64_t(s.size()));
+    raw(s.data(), s.size());
   }
 };
 
-/// Reads raw values back, in the order they were written.  The caller checks
-/// the payload's size first (read_file, then the integrator's expected size).
+/// Reads raw values back, in the order they were written.  The integrator
+/// checks its payload's size first; a read past the end (a caller's part of
+/// another layout) throws dbm::io_error starting with `where`.
 struct reader {
   const std::string& bytes;
   std::size_t at = 0;
+  std::string where = "dbm: checkpoint ";
   void raw(void* p, std::size_t n) {
+    if (n > bytes.size() - at)
+      throw dbm::io_error(where + "ends inside a value (" + std::to_string(n) + " bytes at byte " +
+                          std::to_string(at) + " of " + std::to_string(bytes.size()) + ")");
     std::memcpy(p, bytes.data() + at, n);
     at += n;
   }
   template <class V>
   V value() {
+    static_assert(std::is_trivially_copyable<V>::value, "checkpoint values are raw bytes");
     V v;
     raw(&v, sizeof v);
     return v;
   }
+  template <class V>
+  std::vector<V> values() {
+    const auto n = value<std::uint64_t>();
+    if (n > (bytes.size() - at) / sizeof(V))
+      throw dbm::io_error(where + "holds a list of " + std::to_string(n) + " values, longer than what is left");
+    std::vector<V> v(static_cast<std::size_t>(n));
+    raw(v.data(), v.size() * sizeof(V));
+    return v;
+  }
+  std::string text() {
+    const auto n = value<std::uint64_t>();
+    if (n > bytes.size() - at)
+      throw dbm::io_error(where + "holds a text of " + std::to_string(n) + " bytes, longer than what is left");
+    std::string s(bytes.data() + at, std::size_t(n));
+    at += std::size_t(n);
+    return s;
+  }
+  bool done() const { return at == bytes.size(); }
 };
 
 /// "dbm: checkpoint 'path' ": the start of every message about that file.

@@ -291,7 +291,7 @@ public:
     time_ += double(dt_);
     ++steps_;
     if (checkpoint_every_ > 0 && steps_ % checkpoint_every_ == 0) {
-      save_checkpoint(checkpoint_path_);
+      save_checkpoint(checkpoint_path_, checkpoint_extension_);
       checkpoint_step_ = steps_;
     }
   }
@@ -302,13 +302,25 @@ public:
   /// (checkpoint.hpp: the file's framing and checks).
   static constexpr std::uint32_t checkpoint_version = checkpoint::version;
 
-  /// Writes the state (elements, beams' damage, step, time, energies, group
-  /// motions) to path: to path + ".tmp", then renamed, so an interruption never
-  /// leaves a truncated file.  The lattice itself (specimen, material, groups and
-  /// their imposed velocities, dt) is not in the file: restart by building the
-  /// same integrator and calling load_checkpoint; a fingerprint of the lattice
-  /// and dt refuses a checkpoint of another one.  A 64-bit checksum covers it all.
-  void save_checkpoint(const std::string& path) const {
+  /// The caller's own state in a checkpoint (a driver's curve so far, its
+  /// loading program's phase): appended to every file this integrator writes
+  /// (set_checkpoint) and handed back by load_checkpoint, so that a driver
+  /// restarts with the lattice at the same step.
+  using checkpoint_writer = std::function<void(checkpoint::writer&)>;
+  /// Reads what the checkpoint_writer wrote; gets a reader over exactly those
+  /// bytes, whose reads past their end throw dbm::io_error naming the file; it
+  /// throws dbm::io_error itself (checkpoint::about(path) + why) to refuse them.
+  using checkpoint_reader = std::function<void(checkpoint::reader&, const std::string& path)>;
+
+  /// Writes the state (elements, beams' damage, step, time, energies, the
+  /// dissipation split's booking, group motions), then the caller's state
+  /// (extension, may be empty) to path: to path + ".tmp", then renamed, so an
+  /// interruption never leaves a truncated file.  The lattice itself (specimen,
+  /// material, groups and their imposed velocities, dt) is not in the file:
+  /// restart by building the same integrator and calling load_checkpoint; a
+  /// fingerprint of the lattice and dt refuses a checkpoint of another one.  A
+  /// 64-bit checksum covers it all.
+  void save_checkpoint(const std::string& path, const checkpoint_writer& extension = {}) const {
     sync_beams();
     checkpoint::writer w;
     w.value(std::uint32_t(sizeof(T)));
@@ -318,6 +330,9 @@ public:
     w.value(fingerprint());
     w.value(std::int64_t(steps_));
     for (double v : {time_, external_work_, damping_work_, initial_energy_}) w.value(v);
+    w.value(std::uint8_t(split_.on));
+    for (double v : {split_.axial, split_.bending_shear, split_.torsion, split_.eq12_mode_I, split_.eq12_mode_II})
+      w.value(v);
     for (const auto* a : {&position_, &velocity_, &omega_, &force_, &torque_})
       for (const auto& v : *a) w.raw(v.data(), 3 * sizeof(T));
     for (const auto& q : orientation_) w.raw(q.coeffs().data(), 4 * sizeof(T));
@@ -330,30 +345,60 @@ public:
       w.raw(g.current.data(), sizeof g.current);
       w.raw(g.displacement.data(), sizeof g.displacement);
     }
+    // The caller's part, framed by its size.
+    checkpoint::writer ext;
+    if (extension) extension(ext);
+    w.value(std::uint64_t(ext.bytes.size()));
+    w.bytes += ext.bytes;
     checkpoint::write_file(path, w.bytes);
   }
 
   /// Restores a state written by save_checkpoint into this integrator, which must
-  /// be built like the one that wrote it.  Refuses (dbm::io_error, saying
-  /// why) a file of another format version or scalar type, of another lattice,
-  /// truncated, or corrupted (checksum); the state is unchanged then.
-  void load_checkpoint(const std::string& path) {
+  /// be built like the one that wrote it (the dissipation split set alike).
+  /// Refuses (dbm::io_error, naming the file and saying why) a file of another
+  /// format version or scalar type, of another lattice, truncated, or corrupted
+  /// (checksum), and, with a reader for the caller's part, a file without one;
+  /// the integrator's state is unchanged then.  extension reads the caller's
+  /// part before the integrator's state is restored, so that its refusal leaves
+  /// the integrator as it was too.
+  void load_checkpoint(const std::string& path, const checkpoint_reader& extension = {}) {
     // The file's own checks first (checkpoint.hpp), then whether it is this lattice's.
     const std::string payload = checkpoint::read_file(path);
+    const std::string about = checkpoint::about(path);
+    const std::size_t own = payload_size();
     if (payload.size() < 4 + 4 * 8)
-      throw dbm::io_error(checkpoint::about(path) + "has a payload of " + std::to_string(payload.size()) +
+      throw dbm::io_error(about + "has a payload of " + std::to_string(payload.size()) +
                           " bytes, shorter than its header");
     checkpoint::reader r{payload};
     const auto scalar_size = r.value<std::uint32_t>();
     const auto ne = r.value<std::uint64_t>(), nb = r.value<std::uint64_t>(), ng = r.value<std::uint64_t>(),
                fp = r.value<std::uint64_t>();
-    if (payload.size() != payload_size() || scalar_size != sizeof(T) || ne != std::uint64_t(element_count()) ||
+    if (payload.size() < own + 8 || scalar_size != sizeof(T) || ne != std::uint64_t(element_count()) ||
         nb != std::uint64_t(beam_count()) || ng != std::uint64_t(group_count()) || fp != fingerprint())
-      throw dbm::io_error(checkpoint::about(path) + "is of another lattice, scalar type, time step or group set (" +
+      throw dbm::io_error(about + "is of another lattice, scalar type, time step or group set (" +
                           std::to_string(ne) + " elements, " + std::to_string(nb) + " beams, " +
                           std::to_string(ng) + " groups, " + std::to_string(scalar_size) + "-byte scalars)");
+    checkpoint::reader tail{payload, own};
+    const auto ext_size = tail.value<std::uint64_t>();
+    if (ext_size != payload.size() - own - 8)
+      throw dbm::io_error(about + "has a caller's part of " + std::to_string(ext_size) + " bytes in " +
+                          std::to_string(payload.size() - own - 8));
+    if (extension) {
+      if (ext_size == 0) throw dbm::io_error(about + "holds the lattice only, not the state of a run to continue");
+      const std::string ext = payload.substr(own + 8);
+      checkpoint::reader er{ext, 0, about};
+      extension(er, path);
+    }
+    checkpoint::reader split_flag{payload, std::size_t(4 + 4 * 8 + 8 + 4 * 8)};
+    if (bool(split_flag.value<std::uint8_t>()) != split_.on)
+      throw dbm::io_error(about + "was written with the dissipation split " + (split_.on ? "off" : "on") +
+                          "; set_dissipation_split(" + (split_.on ? "false" : "true") + ") before loading it");
     steps_ = long(r.value<std::int64_t>());
     for (double* v : {&time_, &external_work_, &damping_work_, &initial_energy_}) *v = r.value<double>();
+    r.value<std::uint8_t>();  // the split's flag, checked above
+    for (double* v : {&split_.axial, &split_.bending_shear, &split_.torsion, &split_.eq12_mode_I,
+                      &split_.eq12_mode_II})
+      *v = r.value<double>();
     for (auto* a : {&position_, &velocity_, &omega_, &force_, &torque_})
       for (auto& v : *a) r.raw(v.data(), 3 * sizeof(T));
     for (auto& q : orientation_) r.raw(q.coeffs().data(), 4 * sizeof(T));
@@ -365,6 +410,7 @@ public:
       set_kernel_state(beams_[k], st);
     }
     beams_stale_ = false;
+    if (split_.on) omd_before_.assign(arrays_.one_minus_D.begin(), arrays_.one_minus_D.end());
     for (auto& g : groups_) {
       r.raw(g.current.data(), sizeof g.current);
       r.raw(g.displacement.data(), sizeof g.displacement);
@@ -374,10 +420,12 @@ public:
 
   /// Save a checkpoint to path every k steps (k = 0: never).  When a run then
   /// meets a NaN, the error names this file and its step: the last finite state.
-  void set_checkpoint(const std::string& path, long every) {
+  /// extension: the caller's state, in every file (save_checkpoint).
+  void set_checkpoint(const std::string& path, long every, checkpoint_writer extension = {}) {
     if (every < 0) throw parameter_error("checkpoint every", double(every), ">= 0");
     checkpoint_path_ = path;
     checkpoint_every_ = every;
+    checkpoint_extension_ = std::move(extension);
   }
 
   void run(long n) {
@@ -468,8 +516,8 @@ public:
   /// beam loop, every beam whose D grew is evaluated once more (update_beam on
   /// a copy, the same element states) for its undamaged energy by part and its
   /// mixed mode. A diagnostic: serial, about one one-beam update per damaging
-  /// beam and step; it changes no result (tested bit for bit) and is not kept
-  /// in checkpoints. Without effect::damage nothing is dissipated.
+  /// beam and step; it changes no result (tested bit for bit); its booking is
+  /// kept in checkpoints. Without effect::damage nothing is dissipated.
   void set_dissipation_split(bool on) {
     split_.on = on;
     if (on) omd_before_.assign(arrays_.one_minus_D.begin(), arrays_.one_minus_D.end());
@@ -749,7 +797,7 @@ private:
 
   std::size_t payload_size() const {
     const std::size_t n = std::size_t(element_count()), nb = std::size_t(beam_count());
-    return 4 + 4 * 8 + 8 + 4 * 8 + n * (15 + 4) * sizeof(T) + nb * beam_state<T>::count * sizeof(T) +
+    return 4 + 4 * 8 + 8 + 4 * 8 + 1 + 5 * 8 + n * (15 + 4) * sizeof(T) + nb * beam_state<T>::count * sizeof(T) +
            std::size_t(group_count()) * 12 * sizeof(double);
   }
   /// The lattice a checkpoint belongs to: topology, rest geometry, moduli, masses, dt.
@@ -784,6 +832,7 @@ private:
   long steps_ = 0;
   std::string checkpoint_path_;
   long checkpoint_every_ = 0, checkpoint_step_ = -1;
+  checkpoint_writer checkpoint_extension_;
   int parallel_threshold_ = 2048;
   int raised_beams_ = 0;
   energies::split split_;        ///< set_dissipation_split's booking

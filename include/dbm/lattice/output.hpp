@@ -339,9 +339,7 @@ public:
 
   template <class Integrator>
   vtk_files write(const Integrator& lat, const std::vector<double>& element_radius) {
-    char step[32];
-    std::snprintf(step, sizeof step, "%09ld", static_cast<long>(lat.steps()));
-    const std::string stem = name_ + "_" + step;
+    const std::string stem = stem_of(static_cast<long>(lat.steps()));
     const vtk_files files = write_vtk((dir_ / stem).string(), lat, element_radius);
     const vtk_files rel = vtk_file_names(stem);
     elements_.add(double(lat.time()), rel.elements);
@@ -349,11 +347,24 @@ public:
     return files;
   }
 
+  /// Lists in the collections the frame of this step and time that an earlier
+  /// run wrote into the same directory (a restart: the frame is not written).
+  void add_written(long steps, double time) {
+    const vtk_files rel = vtk_file_names(stem_of(steps));
+    elements_.add(time, rel.elements);
+    beams_.add(time, rel.beams);
+  }
+
   std::size_t size() const { return elements_.size(); }
   const pvd_writer& elements() const { return elements_; }
   const pvd_writer& beams() const { return beams_; }
 
 private:
+  std::string stem_of(long steps) const {
+    char step[32];
+    std::snprintf(step, sizeof step, "%09ld", steps);
+    return name_ + "_" + step;
+  }
   static std::filesystem::path make_dir(const std::string& dir) {
     std::filesystem::create_directories(dir);
     return dir;

@@ -31,6 +31,9 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <typeinfo>
+#include <utility>
 #include <vector>
 
 namespace dbm {
@@ -74,9 +77,15 @@ struct cylinder_test_options {
   double G_f = 50, eps_e = 8e-5, alpha = 8;
   double dt_ratio = 0.1;
   double damping = 0;  ///< local numerical damping (only with effect::damping in the model)
-  /// Keep the last finite state on disk every checkpoint_every steps (0: never).
+  /// Keep the state on disk every checkpoint_every steps (0: never): the
+  /// lattice's and the run's (the curve so far, the loading program's phase),
+  /// so that restart_path can continue from it; a NaN's error names it.
   std::string checkpoint_path;
   long checkpoint_every = 0;
+  /// Continue the run from this checkpoint (written with checkpoint_every > 0
+  /// by a run of the same options and lattice; empty: start from rest).  The
+  /// run then goes on bit for bit as the uninterrupted one (tested).
+  std::string restart_path;
   // Loading.
   loading_program program = loading_program::tension;
   end_condition ends = end_condition::free;
@@ -166,6 +175,7 @@ struct cylinder_test_result {
   /// damping against the supports' work): energy the run created or lost.  Above
   /// lattice::balance_tolerance the run's results do not count.
   double max_energy_error = 0;
+  long restart_step = -1;  ///< the checkpoint's step this run continued from (-1: from rest)
   bool balance_holds() const { return lattice::balance_holds(max_energy_error); }
   std::vector<curve_point> curve;
   std::vector<damage_snapshot> snapshots;
@@ -175,7 +185,10 @@ struct cylinder_test_result {
 
 /// Observer of a run: does nothing.  An observer has start() called once,
 /// sample() for each point of the curve and snapshot() for each damage
-/// snapshot, with the lattice; discard_snapshots() voids the snapshots so far.
+/// snapshot, with the lattice; discard_snapshots() voids the snapshots so far;
+/// on a restart, resume() gets, after start(), the result so far (its curve
+/// and snapshots), which the observer has not seen (an observer without
+/// resume() cannot restart: refused).
 /// (The Carpiuc runs, carpiuc_test.hpp, call the same three with their own
 /// point and stage types.)
 struct no_observer {
@@ -187,6 +200,8 @@ struct no_observer {
   void snapshot(const Lattice&, const Snapshot&) {}
   /// The snapshots so far were not past the real peak: forget them.
   void discard_snapshots() {}
+  template <class Lattice, class Result>
+  void resume(const Lattice&, const Result&) {}
 };
 
 namespace detail {
@@ -223,6 +238,106 @@ inline void validate(const cylinder_test_options& o) {
   for (double f : o.snapshot_fractions)
     if (!(f > 0 && f < 1)) throw parameter_error("snapshot fraction", f, "(0, 1)");
 }
+
+template <class O, class = void>
+struct can_resume : std::false_type {};
+template <class O>
+struct can_resume<O, std::void_t<decltype(std::declval<O&>().resume(0, cylinder_test_result{}))>>
+    : std::true_type {};
+
+/// What a checkpoint must have been written with to continue this run: every
+/// option that changes the run, and the model, as "name = value" lines (values
+/// to 17 digits).  The lattice, dt and scalar type are the integrator's check.
+template <class Model>
+std::string run_identity(const cylinder_test_options& o) {
+  std::string t;
+  auto add = [&t](const char* name, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    t += std::string(name) + " = " + buf + "\n";
+  };
+  add("elements", o.elements), add("seed", double(o.seed)), add("radius", o.radius), add("length", o.length);
+  add("E_mu", o.E_mu), add("r_mu", o.r_mu), add("nu_mu", o.nu_mu), add("G_f", o.G_f), add("eps_e", o.eps_e);
+  add("alpha", o.alpha), add("dt_ratio", o.dt_ratio), add("damping", o.damping);
+  add("program", double(int(o.program))), add("ends", double(int(o.ends))), add("speed", o.speed);
+  add("end_depth", o.end_depth), add("max_strain", o.max_strain), add("failure_fraction", o.failure_fraction);
+  add("compression_end_fraction", o.compression_end_fraction), add("unload_fraction", o.unload_fraction);
+  add("compress_to", o.compress_to), add("reversal_ramp_s", o.reversal_ramp_s);
+  add("protected_ends", o.protected_ends), add("dissipation_split", o.dissipation_split);
+  add("samples", double(o.samples));
+  for (double f : o.snapshot_fractions) add("snapshot_fraction", f);
+  add("model effects", double(Model::effects));
+  t += std::string("curvilinear rule = ") + typeid(typename Model::curvilinear_rule).name() + "\n";
+  return t;
+}
+
+/// The first line where two identities differ, as "written with A; this run has B".
+inline std::string identity_difference(const std::string& written, const std::string& now) {
+  std::size_t a = 0, b = 0;
+  while (a < written.size() || b < now.size()) {
+    const std::size_t ea = std::min(written.find('\n', a), written.size());
+    const std::size_t eb = std::min(now.find('\n', b), now.size());
+    const std::string la = written.substr(a, ea - a), lb = now.substr(b, eb - b);
+    if (la != lb)
+      return "was written with " + (la.empty() ? std::string("nothing") : "'" + la + "'") + "; this run has " +
+             (lb.empty() ? std::string("nothing") : "'" + lb + "'");
+    a = ea + 1, b = eb + 1;
+  }
+  return {};
+}
+
+/// The run's own state between two samples, in a checkpoint: the result so far
+/// (scalars, curve, snapshots), the loading program's phase.
+struct run_state {
+  cylinder_test_result* r;
+  std::size_t* next_snapshot;
+  int* leg;
+  double *last_u, *last_stress, *rate, *rate_before, *t_reversal;
+  double wall_before;  ///< wall time of the run before its restart (s)
+
+  void write(lattice::checkpoint::writer& w, const std::string& identity, double wall_s) const {
+    w.text(identity);
+    w.value(std::uint64_t(*next_snapshot)), w.value(std::int32_t(*leg));
+    for (double v : {*last_u, *last_stress, *rate, *rate_before, *t_reversal, wall_s})
+      w.value(v);
+    for (double v : {r->peak_stress, r->peak_strain, r->peak_extensometer_strain, r->peak_compressive_stress,
+                     r->peak_compressive_strain, r->Gf, r->reversal_strain, r->reversal_stress,
+                     r->max_energy_error})
+      w.value(v);
+    w.values(r->curve);
+    w.value(std::uint64_t(r->snapshots.size()));
+    for (const auto& d : r->snapshots) {
+      w.text(d.label);
+      w.value(std::int64_t(d.step)), w.value(d.strain), w.value(d.stress);
+      w.values(d.D), w.values(d.broken);
+    }
+  }
+
+  void read(lattice::checkpoint::reader& in, const std::string& path, const std::string& identity) {
+    const std::string written = in.text();
+    if (written != identity)
+      throw dbm::io_error(lattice::checkpoint::about(path) + "is of another run: it " +
+                          identity_difference(written, identity));
+    *next_snapshot = std::size_t(in.value<std::uint64_t>());
+    *leg = in.value<std::int32_t>();
+    for (double* v : {last_u, last_stress, rate, rate_before, t_reversal, &wall_before}) *v = in.value<double>();
+    for (double* v : {&r->peak_stress, &r->peak_strain, &r->peak_extensometer_strain, &r->peak_compressive_stress,
+                      &r->peak_compressive_strain, &r->Gf, &r->reversal_strain, &r->reversal_stress,
+                      &r->max_energy_error})
+      *v = in.value<double>();
+    r->curve = in.values<curve_point>();
+    const auto n = in.value<std::uint64_t>();
+    r->snapshots.clear();
+    for (std::uint64_t k = 0; k < n; ++k) {
+      damage_snapshot d;
+      d.label = in.text();
+      d.step = long(in.value<std::int64_t>()), d.strain = in.value<double>(), d.stress = in.value<double>();
+      d.D = in.values<float>(), d.broken = in.values<unsigned char>();
+      r->snapshots.push_back(std::move(d));
+    }
+    if (!in.done()) throw dbm::io_error(lattice::checkpoint::about(path) + "has bytes after the run's state");
+  }
+};
 
 }  // namespace detail
 
@@ -268,7 +383,6 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
   lt::integrator<T, Model> lat(s, m, o.dt_ratio, own_beams ? per_beam : lt::beam_damage_map{});
   if constexpr (Model::damping) lat.set_damping(o.damping);
   else if (o.damping > 0) throw parameter_error("damping", o.damping, "0 (the model has no effect::damping)");
-  if (o.checkpoint_every > 0) lat.set_checkpoint(o.checkpoint_path, o.checkpoint_every);
   lat.set_dissipation_split(o.dissipation_split);
 
   std::vector<int> bottom, top;
@@ -345,8 +459,32 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
   std::size_t next_snapshot = 0;
   int leg = 0;
   double last_u = 0, last_stress = 0;
+  // Checkpoints hold the run's state as of its last sample (a checkpoint's step
+  // may fall between two samples: the run then goes on to the next sample).
+  detail::run_state state{&r, &next_snapshot, &leg, &last_u, &last_stress, rate.get(), rate_before.get(),
+                          t_reversal.get(), 0.0};
+  const std::string identity = detail::run_identity<Model>(o);
+  auto wall_now = [&start, &state] {
+    return state.wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  if (o.checkpoint_every > 0)
+    lat.set_checkpoint(o.checkpoint_path, o.checkpoint_every,
+                       [&state, &identity, &wall_now](lattice::checkpoint::writer& w) {
+                         state.write(w, identity, wall_now());
+                       });
+  if (!o.restart_path.empty()) {
+    if constexpr (!detail::can_resume<std::decay_t<Observer>>::value)
+      throw parameter_error("restart", 0.0, "a run whose observer has resume()");
+    lat.load_checkpoint(o.restart_path, [&state, &identity](lattice::checkpoint::reader& in, const std::string& path) {
+      state.read(in, path, identity);
+    });
+    r.restart_step = lat.steps();
+    if constexpr (detail::can_resume<std::decay_t<Observer>>::value) obs.resume(lat, r);
+  }
   while (lat.steps() < max_steps) {
-    lat.run(every);
+    // Samples every `every` steps from the start: the next one after the last
+    // (a restart's checkpoint may lie anywhere between two).
+    lat.run((r.curve.empty() ? 0 : r.curve.back().step) + every - lat.steps());
     curve_point p;
     p.step = lat.steps();
     p.time = lat.time();
@@ -432,7 +570,7 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
     r.E_compression = detail::fit_slope(r.curve, 1, -0.9 * r.peak_compressive_stress,
                                         -0.2 * r.peak_compressive_stress, false, 0);
   }
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.wall_s = wall_now();
   return r;
 }
 
@@ -482,9 +620,7 @@ public:
     const std::string stem = "damage_" + std::to_string(count_++);
     std::filesystem::create_directories(dir_ + "/vtk");
     lattice::write_vtk(dir_ + "/vtk/" + stem, lat, radius_);
-    lattice::csv_writer c(dir_ + "/" + stem + ".csv", {"x_m", "y_m", "z_m", "D", "broken"}, 4096);
-    for (std::size_t b = 0; b < d.D.size(); ++b)
-      c.row({mid_[b].x(), mid_[b].y(), mid_[b].z(), double(d.D[b]), double(d.broken[b])});
+    write_damage_csv(stem, d);
     labels_.push_back({stem, d.label, d.step, d.strain, d.stress});
   }
 
@@ -492,6 +628,30 @@ public:
   void discard_snapshots() {
     count_ = 0;
     labels_.clear();
+  }
+
+  /// A restart: the curve so far is written again (stress_strain.csv is
+  /// rewritten from the start), so are the snapshots' CSV files; their VTK
+  /// files and the VTK series' frames before the checkpoint are those the
+  /// interrupted run wrote into the same directory (the .pvd collections list
+  /// them again).
+  template <class Lattice>
+  void resume(const Lattice& lat, const cylinder_test_result& r) {
+    for (const auto& p : r.curve) {
+      const auto& e = p.energy;
+      csv_->row({double(p.step), p.time, p.strain, p.stress, p.displacement, double(p.leg), double(p.broken),
+                 e.kinetic, e.elastic, e.dissipated, e.damping, e.external_work, p.extensometer_strain});
+      if (series_ && p.step >= next_vtk_) {
+        series_->add_written(p.step, p.time);
+        next_vtk_ = p.step + vtk_every_;
+      }
+    }
+    for (const auto& d : r.snapshots) {
+      const std::string stem = "damage_" + std::to_string(count_++);
+      write_damage_csv(stem, d);
+      labels_.push_back({stem, d.label, d.step, d.strain, d.stress});
+    }
+    (void)lat;
   }
 
   struct written {
@@ -503,6 +663,12 @@ public:
   void flush() { csv_->flush(); }
 
 private:
+  void write_damage_csv(const std::string& stem, const damage_snapshot& d) const {
+    lattice::csv_writer c(dir_ + "/" + stem + ".csv", {"x_m", "y_m", "z_m", "D", "broken"}, 4096);
+    for (std::size_t b = 0; b < d.D.size(); ++b)
+      c.row({mid_[b].x(), mid_[b].y(), mid_[b].z(), double(d.D[b]), double(d.broken[b])});
+  }
+
   std::string dir_;
   long vtk_every_;
   long next_vtk_ = 0;
