@@ -148,7 +148,9 @@ int main(int argc, char** argv) {
   app.add_option("--eps-e-weak", o.eps_e_weak, "eps_e,I of the weakened corner beams")->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--alpha", o.alpha, "alpha")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--dt-ratio", o.dt_ratio, "dt / dt_crit, in (0, 1)")->capture_default_str();
+  app.add_option("--dt-ratio", o.dt_ratio,
+                 "dt / dt_crit, in (0, 1); 0.1 by default: the plates' cracks close (stage d), as in compression")
+      ->capture_default_str();
   app.add_option("--thickness-factor", o.thickness_factor, "model thickness / cell spacing")
       ->capture_default_str()->check(CLI::PositiveNumber);
   app.add_flag("--no-closure", no_closure, "without the unilateral effect (paper 3.3; = --effects no_closure)");

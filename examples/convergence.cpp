@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   ex::common_options opt;
   ex::add_common_options(app, opt, "results/convergence", "300 and 600 elements, 2 seeds each, at 100 mm/s");
   ex::cylinder_test_options o;
+  o.dt_ratio = ex::tension_dt_ratio;
   ex::add_cylinder_options(app, o);
   std::vector<int> sizes{1700, 5700, 13000, 22000};
   int seeds = 5;
@@ -94,7 +95,8 @@ int main(int argc, char** argv) {
                           {"wall_s_mean", mean(walls)}, {"max_energy_error", worst_balance}});
     }
     sum.set("elements", sizes).set("beams", nullptr).set("steps", steps).set("dt", nullptr);
-    sum.set("speed_m_s", o.speed).set("E_mu_Pa", o.E_mu).set("r_mu", o.r_mu).set("G_f_I_J_m2", o.G_f);
+    sum.set("speed_m_s", o.speed).set("dt_ratio", o.dt_ratio).set("E_mu_Pa", o.E_mu).set("r_mu", o.r_mu);
+    sum.set("G_f_I_J_m2", o.G_f);
     sum.set("eps_e_I", o.eps_e).set("alpha", o.alpha).set("sizes", per_size).set("all_failed", all_failed);
     sum.set("energy_balance_holds", all_balanced);
     std::printf("wrote %s/convergence.csv and %s\n", opt.out.c_str(), sum.write(opt.out).c_str());

@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
   dbm::examples::add_common_options(app, opt, "results/cylinder_tension",
                                     "600 elements at 50 mm/s: about 20 s");
   dbm::examples::cylinder_test_options o;
+  o.dt_ratio = dbm::examples::tension_dt_ratio;
   dbm::examples::add_cylinder_options(app, o);
   dbm::examples::lattice_cli_options lattice;
   dbm::examples::add_lattice_options(app, lattice);

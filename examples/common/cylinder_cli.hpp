@@ -10,7 +10,20 @@
 namespace dbm {
 namespace examples {
 
+/// Default dt / dt_crit of the tension programs (cylinder_tension, convergence).
+/// Measured (docs/accuracy-cost.md, (b) and (f), and "The time step of each
+/// program"): in tension the peak is the same to 4 digits from 0.05 to 0.9
+/// dt_crit at 600, 1700 and 5700 elements, G_f moves by the rounding
+/// sensitivity of the post-peak cascade only, with no trend in dt; 0.5 costs a
+/// fifth of the paper's 0.1.  Compression, tension-unload-compression and the
+/// plates keep 0.1 (cylinder_test_options::dt_ratio): there beams cross their
+/// rest length, and the free-ends compressive peak still moves by 1.3% between
+/// 0.05 and 0.3 dt_crit (docs/verification.md, the closure's time step).
+inline constexpr double tension_dt_ratio = 0.5;
+
 /// The material, time step and loading-speed options of a cylinder test.
+/// dt_ratio's default is the program's (o.dt_ratio as given): tension
+/// tension_dt_ratio, the others the paper's 0.1.
 inline void add_cylinder_options(CLI::App& app, cylinder_test_options& o) {
   app.add_option("--speed", o.speed, "elongation (shortening) rate, m/s (paper: 1.6e-3)")
       ->capture_default_str()->check(CLI::PositiveNumber);
@@ -20,7 +33,10 @@ inline void add_cylinder_options(CLI::App& app, cylinder_test_options& o) {
   app.add_option("--Gf", o.G_f, "G_f,I, J/m^2")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--eps-e", o.eps_e, "eps_e,I")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--alpha", o.alpha, "alpha")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--dt-ratio", o.dt_ratio, "dt / dt_crit, in (0, 1)")->capture_default_str();
+  app.add_option("--dt-ratio", o.dt_ratio,
+                 "dt / dt_crit, in (0, 1); the default is this program's: 0.5 in tension, 0.1 where beams close "
+                 "(compression, tension-unload-compression; docs/accuracy-cost.md)")
+      ->capture_default_str();
   app.add_option("--max-strain", o.max_strain, "|strain| at which the run stops if it has not ended")
       ->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--end-depth", o.end_depth,
