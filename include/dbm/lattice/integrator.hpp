@@ -747,9 +747,11 @@ private:
       split_.axial += dD * axial;
       split_.bending_shear += dD * bending;
       split_.torsion += dD * torsion;
+      // eq 12's weights applied to the whole undamaged energy released.
+      const double released = dD * (axial + bending + torsion);
       const double w_I = G > 0 ? double(r.mixed.fracture_energy_I) / G : 1.0;
-      split_.eq12_mode_I += dD * (axial + bending + torsion) * w_I;
-      split_.eq12_mode_II += dD * (axial + bending + torsion) * (1 - w_I);
+      split_.eq12_mode_I += released * w_I;
+      split_.eq12_mode_II += released * (1 - w_I);
     }
   }
 
