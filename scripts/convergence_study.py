@@ -1,22 +1,28 @@
 #!/usr/bin/env python3
 """The paper's convergence study in tension at 1.6 mm/s, timed: 1700 elements x 3
-seeds, 5700 x 5, 13000 x 1, 22000 x 1 (paper Fig. 10-11), each part one
-`convergence` run of an existing Release build, one after the other, with the
-program's default time step (dt = 0.5 dt_crit in tension, docs/accuracy-cost.md).
-Prints each part's wall time and the total; writes OUT/study.json and, with
+seeds, 5700 x 5, 13000 x 1, 22000 x 1 (paper Fig. 10-11), each run one
+`cylinder_tension` process of an existing Release build, one after the other,
+with the program's default time step (dt = 0.5 dt_crit in tension,
+docs/accuracy-cost.md) and a checkpoint every --checkpoint-every steps.  Prints
+each part's wall time and the total; writes OUT/study.json and, with
 --markdown, a generated section of docs/performance.md with the machine.
 
-  cmake -S . -B build-rel -DCMAKE_BUILD_TYPE=Release && cmake --build build-rel --target convergence
+An interrupted study continues with --resume: finished runs are kept, an
+interrupted one continues from its checkpoint (cylinder_tension --restart: the
+same curve and summary bit for bit, docs/robustness.md).  A run's wall time is
+then its attempts up to the checkpoint each next attempt continued from, plus
+its last attempt: the work lost to the interruption is not counted.
+
+  cmake -S . -B build-rel -DCMAKE_BUILD_TYPE=Release && cmake --build build-rel --target cylinder_tension
   /usr/bin/python3 scripts/convergence_study.py --build build-rel [--threads 2]
-      [--parts 1700:3,5700:5,13000:1,22000:1] [--out results/convergence_study]
+      [--parts 1700:3,5700:5,13000:1,22000:1] [--out results/convergence_study] [--resume]
       [--markdown docs/performance.md]
 
 Benchmark rules apply (the total is a wall time): nothing else running on the
-machine.  About an hour on 2 cores of an AVX-512 machine (docs/performance.md).
+machine.
 """
 
 import argparse
-import csv
 import json
 import sys
 import time
@@ -45,32 +51,63 @@ def vector_width():
     return "AVX-512 (avx512f)" if " avx512f" in flags else ("AVX2" if " avx2" in flags else "SSE")
 
 
-def run_part(exe, n, seeds, threads, out, extra):
-    d = out / f"n{n}"
-    cmd = [str(exe), "--sizes", str(n), "--seeds", str(seeds), "--seed", "1", "--speed", "0.0016",
-           "--threads", str(threads), "--out", str(d)] + extra
+def run_one(exe, n, seed, threads, out, extra, every, resume):
+    """One run in OUT/n<N>_s<seed>: its summary and its wall time (s)."""
+    d = out / f"n{n}_s{seed}"
+    attempts = d.parent / f"{d.name}.attempts.json"  # beside the run: cylinder_tension owns d
+    done = d / "summary.json"
+    if resume and done.exists() and attempts.exists():
+        record = json.loads(attempts.read_text())
+        if record.get("finished"):
+            print(f"== n{n}_s{seed}: finished earlier, kept", flush=True)
+            return json.loads(done.read_text()), sum(a["wall_s"] for a in record["attempts"])
+    record = json.loads(attempts.read_text()) if resume and attempts.exists() else {"attempts": []}
+    cmd = [str(exe), "--elements", str(n), "--seed", str(seed), "--speed", "0.0016", "--threads", str(threads),
+           "--checkpoint-every", str(every), "--out", str(d)] + extra
+    ckpt = d / "checkpoint.bin"
+    if record["attempts"]:
+        if not ckpt.exists():
+            sys.exit(f"convergence_study: {d} was interrupted before its first checkpoint: remove "
+                     f"{attempts} to run it again from the start")
+        # The interrupted attempt counts up to the checkpoint this one continues from.
+        last = record["attempts"][-1]
+        last["wall_s"] = max(0.0, ckpt.stat().st_mtime - last["start"])
+        cmd += ["--restart", str(ckpt)]
+    record["attempts"].append({"start": time.time(), "wall_s": None})
+    d.parent.mkdir(parents=True, exist_ok=True)
+    attempts.write_text(json.dumps(record, indent=2) + "\n")
     print("==", " ".join(cmd), flush=True)
     t0 = time.monotonic()
     rc, stdout, stderr = benchlib.run(cmd)
-    wall = time.monotonic() - t0
+    record["attempts"][-1]["wall_s"] = time.monotonic() - t0
     sys.stdout.write(stdout)
     if rc not in (0, 2):
+        attempts.write_text(json.dumps(record, indent=2) + "\n")
         sys.exit(f"convergence_study: {' '.join(cmd)} failed ({rc}): {stderr}")
-    runs = list(csv.DictReader(open(d / "convergence.csv")))
-    summary = json.load(open(d / "summary.json"))
-    size = summary["sizes"][0]
-    return {"elements": n, "seeds": seeds, "wall_s": wall, "dt_ratio": summary.get("dt_ratio"),
-            "energy_balance_holds": summary["energy_balance_holds"],
-            "max_energy_error": size["max_energy_error"],
-            "runs": [{"seed": int(r["seed"]), "peak_stress_Pa": float(r["peak_stress_Pa"]),
-                      "Gf_J_m2": float(r["Gf_J_m2"]), "failed": r["failed"] == "1",
-                      "steps": int(float(r["steps"])), "wall_s": float(r["wall_s"])} for r in runs]}
+    record["finished"] = True
+    attempts.write_text(json.dumps(record, indent=2) + "\n")
+    return json.loads(done.read_text()), sum(a["wall_s"] for a in record["attempts"])
+
+
+def run_part(exe, n, seeds, threads, out, extra, every, resume):
+    runs, wall = [], 0.0
+    for seed in range(1, seeds + 1):
+        s, w = run_one(exe, n, seed, threads, out, extra, every, resume)
+        wall += w
+        runs.append({"seed": seed, "peak_stress_Pa": s["peak_stress_Pa"], "Gf_J_m2": s["Gf_J_m2"],
+                     "failed": s["failed"], "steps": s["steps"], "wall_s": w,
+                     "max_energy_error": s["max_energy_error"], "energy_balance_holds": s["energy_balance_holds"],
+                     "restarted": "restart" in s, "dt_ratio": s["dt_ratio"]})
+    return {"elements": n, "seeds": seeds, "wall_s": wall, "dt_ratio": runs[0]["dt_ratio"],
+            "energy_balance_holds": all(r["energy_balance_holds"] for r in runs),
+            "max_energy_error": max(r["max_energy_error"] for r in runs), "runs": runs}
 
 
 def markdown(study):
     m = study["machine"]
-    lines = [f"Generated by `{SCRIPT}` (do not edit this section by hand): `convergence --speed 0.0016 "
-             f"--threads {study['threads']}` per part, the program's default dt, one part after the other. "
+    lines = [f"Generated by `{SCRIPT}` (do not edit this section by hand): `cylinder_tension --speed 0.0016 "
+             f"--threads {study['threads']}` per run, the program's default dt (0.5 dt_crit), one run after the "
+             f"other. "
              f"Machine: {m['cpu']}, {m['vector_width']}, {m['cores']}; {m['compiler']}; flags `{m['flags']}`; "
              f"{m['date']}, load average before the study {m['load_before']}.", "",
              "| elements | seeds | peak (MPa), per seed | G_f (J/m^2), per seed | complete failure | "
@@ -103,9 +140,11 @@ def main():
     ap.add_argument("--parts", default=PAPER_PARTS, help="elements:seeds,... (default: the paper's study)")
     ap.add_argument("--out", default="results/convergence_study")
     ap.add_argument("--dt-ratio", help="dt / dt_crit (default: the program's)")
+    ap.add_argument("--checkpoint-every", type=int, default=20000, help="steps between a run's checkpoints")
+    ap.add_argument("--resume", action="store_true", help="keep finished runs, continue an interrupted one")
     ap.add_argument("--markdown", help="write the generated section into this file (docs/performance.md)")
     a = ap.parse_args()
-    exe = Path(a.build) / "examples" / "convergence"
+    exe = Path(a.build) / "examples" / "cylinder_tension"
     if not exe.exists():
         sys.exit(f"convergence_study: {exe} not built (see the usage at the top of {SCRIPT})")
     out = Path(a.out)
@@ -115,12 +154,12 @@ def main():
     logical, physical, usable = benchlib.core_count()
     machine = {"cpu": benchlib.cpu_model(), "vector_width": vector_width(),
                "cores": f"{logical} logical CPUs ({usable} usable)", "compiler": benchlib.compiler(cache),
-               "flags": benchlib.compile_flags(a.build, "convergence", cache, subdir="examples"),
+               "flags": benchlib.compile_flags(a.build, "cylinder_tension", cache, subdir="examples"),
                "date": benchlib.utc_now(), "load_before": benchlib.load_average()}
     parts = parse_parts(a.parts)
     done = []
     for n, k in parts:
-        done.append(run_part(exe, n, k, a.threads, out, extra))
+        done.append(run_part(exe, n, k, a.threads, out, extra, a.checkpoint_every, a.resume))
         print(f"-- {n} elements x {k}: {done[-1]['wall_s'] / 60:.1f} min", flush=True)
     paper = {f"{n} x {k}" for n, k in parse_parts(PAPER_PARTS)}
     ran = {f"{p['elements']} x {p['seeds']}" for p in done}
