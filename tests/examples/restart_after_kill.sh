@@ -9,7 +9,7 @@ program=$1
 work=$2
 rm -rf "$work"
 mkdir -p "$work"
-run=(--elements 300 --speed 0.2 --vtk-every 2000)
+run=(--elements 300 --speed 0.2 --dt-ratio 0.1 --vtk-every 2000)
 fail() { echo "restart_after_kill: $*" >&2; exit 1; }
 
 # 1. The uninterrupted run.
@@ -19,14 +19,14 @@ whole_rc=$?
 set -e
 [ "$whole_rc" -eq 0 ] || [ "$whole_rc" -eq 2 ] || fail "the uninterrupted run failed ($whole_rc): $(cat "$work/whole.log")"
 
-# 2. The same run with checkpoints, killed once its curve is a quarter written
+# 2. The same run with checkpoints, killed once a third of its curve is written
 #    (past the peak) and a checkpoint exists.
 "$program" "${run[@]}" --out "$work/killed" --checkpoint-every 500 >"$work/killed.log" 2>&1 &
 pid=$!
 rows_whole=$(wc -l <"$work/whole/stress_strain.csv")
 while kill -0 "$pid" 2>/dev/null; do
   rows=$(wc -l <"$work/killed/stress_strain.csv" 2>/dev/null || echo 0)
-  if [ -f "$work/killed/checkpoint.bin" ] && [ "$rows" -ge $((rows_whole / 4)) ]; then
+  if [ -f "$work/killed/checkpoint.bin" ] && [ "$rows" -ge $((rows_whole / 3)) ]; then
     kill -KILL "$pid"
     break
   fi
@@ -81,8 +81,9 @@ refused() {  # why, expected text, options...
 }
 ckpt="$work/killed/checkpoint.bin"
 refused "other options" "checkpoint '$ckpt' is of another run: it was written with 'speed = 0.2" \
-  --elements 300 --speed 0.1 --restart "$ckpt"
-refused "other lattice" "checkpoint '$ckpt' is of another lattice" --elements 300 --speed 0.2 --seed 2 --restart "$ckpt"
+  --elements 300 --speed 0.1 --dt-ratio 0.1 --restart "$ckpt"
+refused "other lattice" "checkpoint '$ckpt' is of another lattice" --elements 300 --speed 0.2 --dt-ratio 0.1 --seed 2 \
+  --restart "$ckpt"
 cp "$ckpt" "$work/corrupted.bin"
 size=$(stat -c %s "$work/corrupted.bin")
 printf '\x5a' | dd of="$work/corrupted.bin" bs=1 seek=$((size / 2)) conv=notrunc status=none

@@ -259,7 +259,8 @@ std::string run_identity(const cylinder_test_options& o) {
   add("elements", o.elements), add("seed", double(o.seed)), add("radius", o.radius), add("length", o.length);
   add("E_mu", o.E_mu), add("r_mu", o.r_mu), add("nu_mu", o.nu_mu), add("G_f", o.G_f), add("eps_e", o.eps_e);
   add("alpha", o.alpha), add("dt_ratio", o.dt_ratio), add("damping", o.damping);
-  add("program", double(int(o.program))), add("ends", double(int(o.ends))), add("speed", o.speed);
+  t += std::string("program = ") + to_string(o.program) + "\nends = " + to_string(o.ends) + "\n";
+  add("speed", o.speed);
   add("end_depth", o.end_depth), add("max_strain", o.max_strain), add("failure_fraction", o.failure_fraction);
   add("compression_end_fraction", o.compression_end_fraction), add("unload_fraction", o.unload_fraction);
   add("compress_to", o.compress_to), add("reversal_ramp_s", o.reversal_ramp_s);
