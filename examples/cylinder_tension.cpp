@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
   CLI::App app{"dbm cylinder tension to failure (paper 3.2)"};
   dbm::examples::common_options opt;
   dbm::examples::add_common_options(app, opt, "results/cylinder_tension",
-                                    "600 elements at 50 mm/s: about 20 s");
+                                    "600 elements at 50 mm/s, dt 0.5 dt_crit: seconds");
   dbm::examples::cylinder_test_options o;
   o.dt_ratio = dbm::examples::tension_dt_ratio;
   dbm::examples::add_cylinder_options(app, o);
