@@ -45,6 +45,11 @@ inline void add_cylinder_options(CLI::App& app, cylinder_test_options& o) {
   app.add_flag("--dissipation-split", o.dissipation_split,
                "book the dissipated energy by what was released (axial; bending and shear; torsion) and by "
                "eq 12's mode I*/II* weights, into summary.json (a serial diagnostic: slower)");
+  app.add_option("--elastic-blocks", o.elastic_block_fraction,
+                 "F > 0: the share of 8-beam blocks all undamaged and below F x their elastic limit, at every "
+                 "curve point, into summary.json (what a skip of the damage law could leave out; a serial "
+                 "diagnostic: slower)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
 }
 
 /// --checkpoint-every K and --restart FILE of the programs that run one test:
@@ -176,6 +181,28 @@ inline void set_cylinder_summary(summary& sum, const cylinder_test_options& o, c
                                                   {"torsion_J", d.torsion}, {"eq12_mode_I_J", d.eq12_mode_I},
                                                   {"eq12_mode_II_J", d.eq12_mode_II}});
     }
+  }
+  if (o.elastic_block_fraction > 0 && !r.curve.empty()) {
+    // Along the first loading: half the peak on the way up, the peak, half the
+    // peak and a fifth of it on the way down, the end.
+    const auto& c = r.curve;
+    std::size_t peak = 0;
+    for (std::size_t k = 0; k < c.size(); ++k)
+      if (c[k].leg == 0 && c[k].stress > c[peak].stress) peak = k;
+    auto first = [&](std::size_t from, std::size_t to, auto&& pred) {
+      for (std::size_t k = from; k < to; ++k)
+        if (pred(c[k])) return nlohmann::json{{"strain", c[k].strain}, {"stress_Pa", c[k].stress},
+                                              {"share", c[k].elastic_block_share}};
+      return nlohmann::json(nullptr);
+    };
+    const double top = c[peak].stress;
+    sum.set("elastic_blocks",
+            nlohmann::json{{"fraction", o.elastic_block_fraction}, {"block", 8},
+                           {"half_peak_before", first(0, peak + 1, [&](const curve_point& p) { return p.stress >= 0.5 * top; })},
+                           {"peak", first(peak, peak + 1, [](const curve_point&) { return true; })},
+                           {"half_peak_after", first(peak, c.size(), [&](const curve_point& p) { return p.stress <= 0.5 * top; })},
+                           {"fifth_peak_after", first(peak, c.size(), [&](const curve_point& p) { return p.stress <= 0.2 * top; })},
+                           {"end", first(c.size() - 1, c.size(), [](const curve_point&) { return true; })}});
   }
   nlohmann::json snaps = nlohmann::json::array();
   for (std::size_t k = 0; k < r.snapshots.size(); ++k) {

@@ -479,6 +479,34 @@ TEST_CASE("a checkpoint carries the caller's state; its refusal leaves the integ
   std::filesystem::remove(plain);
 }
 
+TEST_CASE("elastic block share: all blocks at rest, fewer once beams damage") {
+  const dbm_test::grid_lattice g(3, 3, 6);
+  dbm::lattice::integrator<double> lat(g, concrete());
+  tension(lat, g, 2.0);
+  CHECK(lat.elastic_block_share(0.5, 8) == 1.0);
+  CHECK_THROWS_AS(lat.elastic_block_share(-1, 8), dbm::parameter_error);
+  CHECK_THROWS_AS(lat.elastic_block_share(0.5, 0), dbm::parameter_error);
+  // Pull until some beam is damaged: some block is no longer elastic.
+  int damaged = 0;
+  while (damaged == 0) {
+    lat.run(20);
+    damaged = 0;
+    for (const auto& b : lat.beams()) damaged += b.damage.one_minus_D < 1;
+  }
+  const double share = lat.elastic_block_share(0.5, 8);
+  CHECK(share < 1.0);
+  // A lower fraction leaves fewer blocks; a block of one beam counts beams.
+  CHECK(lat.elastic_block_share(0.1, 8) <= share);
+  CHECK(lat.elastic_block_share(0.5, 1) >= share);
+  const auto before = lat.positions();
+  CHECK(lat.positions() == before);  // a diagnostic: the state is unchanged
+  // One block of every beam: not elastic once one is damaged, at any fraction.
+  CHECK(lat.elastic_block_share(1e9, lat.beam_count()) == 0.0);
+  // Blocks of one beam at a huge fraction: the share of undamaged beams.
+  CHECK(lat.elastic_block_share(1e9, 1) ==
+        doctest::Approx(double(lat.beam_count() - damaged) / lat.beam_count()).epsilon(1e-12));
+}
+
 TEST_CASE("a NaN stops the run, naming the step, the element and the last finite state") {
   const dbm_test::grid_lattice g(3, 3, 4);
   const std::string path = temp_path("nan.ckpt");

@@ -531,6 +531,38 @@ public:
     return k;
   }
 
+  /// Share of the blocks of `block` consecutive beams (the beam loop's vector
+  /// width: 8 doubles or 16 floats with AVX-512, 4 or 8 with AVX2) in which
+  /// every beam is undamaged, unbroken and open to at most `fraction` of its
+  /// mixed-mode elastic limit (eq 2): the blocks that a skip of the damage law
+  /// and the closure could leave out in this state.  An upper bound of what a
+  /// skip gets: it must decide before the opening is computed, from a cheaper
+  /// bound.  A diagnostic: one update_beam per beam, on copies; the state is
+  /// not changed.  Without effect::damage every block is elastic (1).
+  double elastic_block_share(double fraction, int block) const {
+    if (!(fraction >= 0)) throw parameter_error("elastic block fraction", fraction, ">= 0");
+    if (block < 1) throw parameter_error("elastic block size", double(block), ">= 1");
+    const int nb = beam_count();
+    if (nb == 0) return 1.0;
+    if constexpr (!Model::damage) return 1.0;
+    sync_beams();
+    int blocks = 0, elastic = 0;
+    for (int first = 0; first < nb; first += block, ++blocks) {
+      bool all = true;
+      for (int k = first; k < std::min(nb, first + block) && all; ++k) {
+        damaging_beam<T> copy = beams_[std::size_t(k)];
+        if (copy.damage.one_minus_D < T(1) || copy.damage.broken) {
+          all = false;
+          break;
+        }
+        const auto r = update_beam<Model>(copy, state(copy.bond.i), state(copy.bond.j));
+        all = double(r.mixed.opening) <= fraction * double(r.mixed.elastic_limit);
+      }
+      elastic += all;
+    }
+    return double(elastic) / double(blocks);
+  }
+
   /// The beams with their current damage state (copied from the arrays the
   /// step works on when they changed since the last call).
   const std::vector<damaging_beam<T>>& beams() const {

@@ -121,6 +121,11 @@ struct cylinder_test_options {
   /// Book the dissipation split by what was released and by eq 12's weights
   /// (integrator::set_dissipation_split; in every curve point's energies).
   bool dissipation_split = false;
+  /// > 0: at every curve point, the share of 8-beam blocks whose beams are all
+  /// undamaged and open to at most this fraction of their elastic limit
+  /// (integrator::elastic_block_share; a serial diagnostic, one update_beam
+  /// per beam and point); 0: off.
+  double elastic_block_fraction = 0;
   long samples = 2000;  ///< about this many points of the curve per max_strain
   /// Damage snapshots past the peak, at these fractions of the peak stress
   /// (paper Fig. 8 points a-c); one more at the end (point d).
@@ -137,6 +142,9 @@ struct curve_point {
   /// of the elements within one minimum distance of z = L/4 and of z = 3L/4, over
   /// that distance at the start (the strain of the middle half, away from the ends).
   double extensometer_strain = 0;
+  /// integrator::elastic_block_share at this point (-1: not asked for,
+  /// cylinder_test_options::elastic_block_fraction = 0).
+  double elastic_block_share = -1;
   lattice::energies energy;
 };
 
@@ -235,6 +243,8 @@ inline void validate(const cylinder_test_options& o) {
   require_positive("compress_to", o.compress_to);
   if (!(o.reversal_ramp_s >= 0)) throw parameter_error("reversal_ramp_s", o.reversal_ramp_s, ">= 0");
   if (!(o.protected_ends >= 0)) throw parameter_error("protected_ends", o.protected_ends, ">= 0 (m)");
+  if (!(o.elastic_block_fraction >= 0))
+    throw parameter_error("elastic_block_fraction", o.elastic_block_fraction, ">= 0 (0: off)");
   for (double f : o.snapshot_fractions)
     if (!(f > 0 && f < 1)) throw parameter_error("snapshot fraction", f, "(0, 1)");
 }
@@ -265,6 +275,7 @@ std::string run_identity(const cylinder_test_options& o) {
   add("compression_end_fraction", o.compression_end_fraction), add("unload_fraction", o.unload_fraction);
   add("compress_to", o.compress_to), add("reversal_ramp_s", o.reversal_ramp_s);
   add("protected_ends", o.protected_ends), add("dissipation_split", o.dissipation_split);
+  add("elastic_block_fraction", o.elastic_block_fraction);
   add("samples", double(o.samples));
   for (double f : o.snapshot_fractions) add("snapshot_fraction", f);
   add("model effects", double(Model::effects));
@@ -497,6 +508,7 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
     p.extensometer_strain =
         (mean_z(lat.positions(), slab_high) - mean_z(lat.positions(), slab_low)) / extensometer_base - 1;
     p.energy = lat.energy();
+    if (o.elastic_block_fraction > 0) p.elastic_block_share = lat.elastic_block_share(o.elastic_block_fraction, 8);
     const double dW = 0.5 * (p.stress + last_stress) * (p.displacement - last_u);
     if (leg == 0 && o.program != loading_program::compression) r.Gf += dW;
     last_u = p.displacement, last_stress = p.stress;
