@@ -1,6 +1,6 @@
 """Shared pieces of the scripts that measure the library and write docs/*.md.
 
-- machine: CPU model, core counts, compiler and flags of a CMake target, load
+- machine: CPU model, vector width, core counts, compiler and flags of a CMake target, load
   average, date;
 - running a Google Benchmark executable with repetitions and reducing the
   repetitions to a median and a spread per benchmark and counter;
@@ -42,6 +42,16 @@ def cpu_model():
     except OSError:
         pass
     return platform.processor() or "unknown"
+
+
+def vector_width():
+    """The CPU's widest vector extension, from /proc/cpuinfo's flags: 'AVX-512 (avx512f)',
+    'AVX2', 'SSE', or 'unknown' when it cannot be read."""
+    try:
+        flags = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return "unknown"
+    return "AVX-512 (avx512f)" if " avx512f" in flags else ("AVX2" if " avx2" in flags else "SSE")
 
 
 def core_count():

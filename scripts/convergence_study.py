@@ -43,14 +43,6 @@ def parse_parts(text):
     return parts
 
 
-def vector_width():
-    try:
-        flags = next(line for line in Path("/proc/cpuinfo").read_text().splitlines() if line.startswith("flags"))
-    except (OSError, StopIteration):
-        return "unknown"
-    return "AVX-512 (avx512f)" if " avx512f" in flags else ("AVX2" if " avx2" in flags else "SSE")
-
-
 def run_one(exe, n, seed, threads, out, extra, every, resume):
     """One run in OUT/n<N>_s<seed>: its summary and its wall time (s)."""
     d = out / f"n{n}_s{seed}"
@@ -152,7 +144,7 @@ def main():
     extra = ["--dt-ratio", a.dt_ratio] if a.dt_ratio else []
     cache = benchlib.cmake_cache(a.build)
     logical, physical, usable = benchlib.core_count()
-    machine = {"cpu": benchlib.cpu_model(), "vector_width": vector_width(),
+    machine = {"cpu": benchlib.cpu_model(), "vector_width": benchlib.vector_width(),
                "cores": f"{logical} logical CPUs ({usable} usable)", "compiler": benchlib.compiler(cache),
                "flags": benchlib.compile_flags(a.build, "cylinder_tension", cache, subdir="examples"),
                "date": benchlib.utc_now(), "load_before": benchlib.load_average()}

@@ -96,8 +96,7 @@ def main():
                 samples[key].setdefault(prefix, []).append(v)
     load_after = benchlib.load_average()
 
-    flags = open("/proc/cpuinfo").read()
-    native = "AVX-512 (avx512f)" if " avx512f" in flags else ("AVX2" if " avx2" in flags else "SSE")
+    native = benchlib.vector_width()
     lines = ["## Vector widths: the per-beam update compiled for AVX-512 and for AVX2", ""]
     lines.append(
         f"Machine: {benchlib.cpu_model()}, {benchlib.core_count()[0]} logical CPUs, native vector "

@@ -85,23 +85,18 @@ const ex::cylinder_test_result& compression_free_seed_1() {
 
 /// Keeps a copy of the run's checkpoint file as it is at the first sample where
 /// keep(point) holds (the checkpoint then lies at or before that sample).
-struct checkpoint_copier {
+struct checkpoint_copier : ex::no_observer {
   std::string from, to;
   std::function<bool(const ex::curve_point&)> keep;
   bool copied = false;
-  template <class L, class S>
-  void start(const L&, const S&) {}
+  checkpoint_copier(std::string f, std::string t, std::function<bool(const ex::curve_point&)> k)
+      : from(std::move(f)), to(std::move(t)), keep(std::move(k)) {}
   template <class L>
   void sample(const L&, const ex::curve_point& p) {
     if (copied || !keep(p) || !std::filesystem::exists(from)) return;
     std::filesystem::copy_file(from, to, std::filesystem::copy_options::overwrite_existing);
     copied = true;
   }
-  template <class L, class D>
-  void snapshot(const L&, const D&) {}
-  void discard_snapshots() {}
-  template <class L, class R>
-  void resume(const L&, const R&) {}
 };
 
 /// An observer without resume().

@@ -551,10 +551,8 @@ public:
       bool all = true;
       for (int k = first; k < std::min(nb, first + block) && all; ++k) {
         damaging_beam<T> copy = beams_[std::size_t(k)];
-        if (copy.damage.one_minus_D < T(1) || copy.damage.broken) {
-          all = false;
-          break;
-        }
+        all = copy.damage.one_minus_D == T(1) && !copy.damage.broken;
+        if (!all) break;  // damaged: no need for its opening
         const auto r = update_beam<Model>(copy, state(copy.bond.i), state(copy.bond.j));
         all = double(r.mixed.opening) <= fraction * double(r.mixed.elastic_limit);
       }

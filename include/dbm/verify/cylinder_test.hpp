@@ -619,9 +619,7 @@ public:
 
   template <class Lattice>
   void sample(const Lattice& lat, const curve_point& p) {
-    const auto& e = p.energy;
-    csv_->row({double(p.step), p.time, p.strain, p.stress, p.displacement, double(p.leg), double(p.broken),
-               e.kinetic, e.elastic, e.dissipated, e.damping, e.external_work, p.extensometer_strain});
+    write_row(p);
     if (series_ && p.step >= next_vtk_) {
       series_->write(lat, radius_);
       next_vtk_ = p.step + vtk_every_;
@@ -651,9 +649,7 @@ public:
   template <class Lattice>
   void resume(const Lattice& lat, const cylinder_test_result& r) {
     for (const auto& p : r.curve) {
-      const auto& e = p.energy;
-      csv_->row({double(p.step), p.time, p.strain, p.stress, p.displacement, double(p.leg), double(p.broken),
-                 e.kinetic, e.elastic, e.dissipated, e.damping, e.external_work, p.extensometer_strain});
+      write_row(p);
       if (series_ && p.step >= next_vtk_) {
         series_->add_written(p.step, p.time);
         next_vtk_ = p.step + vtk_every_;
@@ -676,6 +672,12 @@ public:
   void flush() { csv_->flush(); }
 
 private:
+  /// One point of the curve as a row of stress_strain.csv.
+  void write_row(const curve_point& p) {
+    const auto& e = p.energy;
+    csv_->row({double(p.step), p.time, p.strain, p.stress, p.displacement, double(p.leg), double(p.broken),
+               e.kinetic, e.elastic, e.dissipated, e.damping, e.external_work, p.extensometer_strain});
+  }
   void write_damage_csv(const std::string& stem, const damage_snapshot& d) const {
     lattice::csv_writer c(dir_ + "/" + stem + ".csv", {"x_m", "y_m", "z_m", "D", "broken"}, 4096);
     for (std::size_t b = 0; b < d.D.size(); ++b)
