@@ -273,7 +273,7 @@ void history(dbm_fuzz::input& in, const pair<T>& rest, dbm::damaging_beam<T>& be
 
 template <class T>
 void run(dbm_fuzz::input& in) {
-  const unsigned model_choice = in.choice(6);
+  const unsigned model_choice = in.choice(7);
   dbm_fuzz::note("model", model_choice);
   const double L0 = in.log_uniform(1e-6, 1e3);
   const dbm_fuzz::material<T> mat = dbm_fuzz::draw_material<T>(in, L0);
@@ -318,6 +318,7 @@ void run(dbm_fuzz::input& in) {
     case 2: history<T, dbm::model<fx::damage>>(in, rest, beam); break;
     case 3: history<T, dbm::model<fx::damage | fx::closure>>(in, rest, beam); break;
     case 4: history<T, dbm::model<fx::all & ~fx::closure>>(in, rest, beam); break;
+    case 5: history<T, dbm::model<fx::all | fx::energy_conjugate>>(in, rest, beam); break;
     default:
       history<T, dbm::model<fx::all, dbm::curvilinear::gauss_legendre<5>>>(in, rest, beam);
       break;

@@ -66,8 +66,15 @@ inline constexpr unsigned host_contact = 1u << 8;
 /// (closure.hpp).  It creates energy (docs/model.md section 7): for
 /// comparison with the paper only.  Not part of `all`.
 inline constexpr unsigned printed_closure = 1u << 9;
-inline constexpr unsigned known =
-    all | damping | planar | damage_factor | smooth_closure | host_contact | printed_closure;
+/// The energy-conjugate variant of the mixed-mode law (docs/model.md sections
+/// 4.1, 5): the mode II* opening and stiffness from the beam's own transverse
+/// elastic energy (energy_conjugate_modes) and K~ their energy mean, so that a
+/// beam dissipates the law's G~_f in every mode (the published law: about
+/// 1/4 of it in torsion, tens of times it in bending).  No curvilinear excess
+/// is formed (the curvilinear rule is unused).  Not part of `all`.
+inline constexpr unsigned energy_conjugate = 1u << 10;
+inline constexpr unsigned known = all | damping | planar | damage_factor | smooth_closure |
+                                  host_contact | printed_closure | energy_conjugate;
 }  // namespace effect
 
 /// Compile-time model: which effects, and which curvilinear rule.  Mode II*,
@@ -92,6 +99,7 @@ struct model {
   static constexpr bool onset_closure = closure && !printed_closure;
   static constexpr bool smooth_closure = printed_closure && (Effects & effect::smooth_closure) != 0;
   static constexpr bool host_contact = closure && (Effects & effect::host_contact) != 0;
+  static constexpr bool energy_conjugate = damage && (Effects & effect::energy_conjugate) != 0;
   /// Closing depth of the transverse restore, in units of delta_e,I (0: the switch).
   static constexpr double closure_depth = onset_closure || smooth_closure ? closure_depth_factor : 0.0;
   static constexpr bool damping = (Effects & effect::damping) != 0;
@@ -392,29 +400,36 @@ DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T
   load_factors<T> out;
   if constexpr (Model::damage) {
     const section_stiffness<T> stiff = stiffness_of(c);
-    const beam_local_forces<T> f0 = undamaged_forces(stiff, k);
-    T delta_sb(0), theta_t(0);
-    if constexpr (Model::mode_II)
-      delta_sb = curvilinear_excess<typename Model::curvilinear_rule>(k.L, k.slopes);
-    if constexpr (Model::torsion) theta_t = k.theta_t;
-    // Eq 10's weights from the magnitudes of the transverse force and of each
-    // end's bending moment (Euclidean norms, not the printed |F_y| + |F_z|:
-    // a circular section has no preferred transverse axes, and the response
-    // must not depend on the pair set-up picked; docs/model.md section 4).
-    // Only their ratio enters eq 10, so both are scaled by one power of two
-    // (from the exponent of their sum of components): no square overflows.
-    const T l1 = abs(f0.F_y) + abs(f0.F_z) +
-                 (abs(f0.M_y1) + abs(f0.M_z1) + abs(f0.M_y2) + abs(f0.M_z2)) * k.inv_L;
-    const T sc = inverse_exponent_scale(l1);
-    const T fy = f0.F_y * sc, fz = f0.F_z * sc;
-    const T my1 = f0.M_y1 * k.inv_L * sc, mz1 = f0.M_z1 * k.inv_L * sc;
-    const T my2 = f0.M_y2 * k.inv_L * sc, mz2 = f0.M_z2 * k.inv_L * sc;
-    const T shear_force = kernel_sqrt(T(fy * fy + fz * fz));
-    const T bending_force =
-        T(0.5) * (kernel_sqrt(T(my1 * my1 + mz1 * mz1)) + kernel_sqrt(T(my2 * my2 + mz2 * mz2)));
     const pseudo_mode_constants<T> mc = mode_constants_of(c);
-    r.openings = pseudo_modes(mc, k.elongation, delta_sb, theta_t, shear_force, bending_force);
-    r.mixed = mixed_mode(mc, r.openings);
+    if constexpr (Model::energy_conjugate) {
+      r.openings = energy_conjugate_modes<Model::mode_II, Model::torsion>(
+          mc, stiff.EA_L0, stiff.EI2_L0, stiff.GJ_L0, k.elongation, k.theta_y1, k.theta_z1,
+          k.theta_y2, k.theta_z2, k.theta_t);
+      r.mixed = mixed_mode<true>(mc, r.openings);
+    } else {
+      const beam_local_forces<T> f0 = undamaged_forces(stiff, k);
+      T delta_sb(0), theta_t(0);
+      if constexpr (Model::mode_II)
+        delta_sb = curvilinear_excess<typename Model::curvilinear_rule>(k.L, k.slopes);
+      if constexpr (Model::torsion) theta_t = k.theta_t;
+      // Eq 10's weights from the magnitudes of the transverse force and of each
+      // end's bending moment (Euclidean norms, not the printed |F_y| + |F_z|:
+      // a circular section has no preferred transverse axes, and the response
+      // must not depend on the pair set-up picked; docs/model.md section 4).
+      // Only their ratio enters eq 10, so both are scaled by one power of two
+      // (from the exponent of their sum of components): no square overflows.
+      const T l1 = abs(f0.F_y) + abs(f0.F_z) +
+                   (abs(f0.M_y1) + abs(f0.M_z1) + abs(f0.M_y2) + abs(f0.M_z2)) * k.inv_L;
+      const T sc = inverse_exponent_scale(l1);
+      const T fy = f0.F_y * sc, fz = f0.F_z * sc;
+      const T my1 = f0.M_y1 * k.inv_L * sc, mz1 = f0.M_z1 * k.inv_L * sc;
+      const T my2 = f0.M_y2 * k.inv_L * sc, mz2 = f0.M_z2 * k.inv_L * sc;
+      const T shear_force = kernel_sqrt(T(fy * fy + fz * fz));
+      const T bending_force =
+          T(0.5) * (kernel_sqrt(T(my1 * my1 + mz1 * mz1)) + kernel_sqrt(T(my2 * my2 + mz2 * mz2)));
+      r.openings = pseudo_modes(mc, k.elongation, delta_sb, theta_t, shear_force, bending_force);
+      r.mixed = mixed_mode(mc, r.openings);
+    }
     const T omd_before = s.one_minus_D;
     T omd = omd_before;
     bool broken = s.broken != T(0);

@@ -4,6 +4,7 @@
 // With a = <delta_I*> and b = delta_II* (both >= 0), beta = b / a:
 //   delta~   = sqrt(a^2 + b^2)          (the printed eq 11 misprints this, docs/model.md section 5)
 //   K~       = sqrt((K_I^2 a^2 + K_II^2 b^2) / (a^2 + b^2))
+//              (the energy-conjugate variant: (K_I a^2 + K_II b^2) / (a^2 + b^2))
 //   delta~_e = de_I de_II sqrt((a^2 + b^2) / (de_II^2 a^2 + de_I^2 b^2))
 //   G~_f     = (de_II^2 a^2 G_I + de_I^2 b^2 G_II) / (de_II^2 a^2 + de_I^2 b^2)
 // K~, delta~_e and G~_f are homogeneous of degree 0 in (a, b).  They are
@@ -35,8 +36,11 @@ struct mixed_mode_state {
 
 /// Mixed-mode projection of eq 11 for openings a = <delta_I*> >= 0 and
 /// b = delta_II* >= 0, pure-mode stiffnesses K_I, K_II > 0, limits and energies
-/// from the beam's pseudo_mode_constants.
-template <class T>
+/// from the beam's pseudo_mode_constants.  EnergyWeighted (the
+/// energy-conjugate variant, docs/model.md section 5): K~ is the energy mean
+/// (K_I a^2 + K_II b^2) / (a^2 + b^2) instead of eq 11's quadratic mean, so
+/// that K~ delta~^2 / 2 is the energy the two modes store.
+template <bool EnergyWeighted = false, class T>
 DBM_INLINE mixed_mode_state<T> mixed_mode(const T& a, const T& b, const T& K_I, const T& K_II,
                                const T& delta_e_I, const T& delta_e_II, const T& G_f_I,
                                const T& G_f_II) {
@@ -70,11 +74,16 @@ DBM_INLINE mixed_mode_state<T> mixed_mode(const T& a, const T& b, const T& K_I, 
   // apart K_I, K_II (the ratio times t = 0 would give NaN).
   using std::max;
   using std::min;
-  const T K_ot = K_o * t;
-  const T K_hi = max(K_d, K_ot);
-  const T q_ratio = min(K_d, K_ot) / (K_hi > T(0) ? K_hi : T(1));
-  const T q = K_hi > T(0) ? q_ratio : T(0);
-  m.stiffness = K_hi * sqrt((T(1) + q * q) / n2);
+  if constexpr (EnergyWeighted) {
+    // K_o t^2 <= K_o: no overflow; exactly K_d at t = 0, the mean at t = 1.
+    m.stiffness = (K_d + K_o * t2) / n2;
+  } else {
+    const T K_ot = K_o * t;
+    const T K_hi = max(K_d, K_ot);
+    const T q_ratio = min(K_d, K_ot) / (K_hi > T(0) ? K_hi : T(1));
+    const T q = K_hi > T(0) ? q_ratio : T(0);
+    m.stiffness = K_hi * sqrt((T(1) + q * q) / n2);
+  }
   // One division for the three quotients by denom (in [1, 1 + r^2], never
   // small): a division is long and, in a vectorised beam loop, on the chain.
   const T inv_denom = T(1) / denom;
@@ -88,10 +97,10 @@ DBM_INLINE mixed_mode_state<T> mixed_mode(const T& a, const T& b, const T& K_I, 
 }
 
 /// Convenience overload on a beam's constants and pseudo-mode openings.
-template <class T>
+template <bool EnergyWeighted = false, class T>
 DBM_INLINE mixed_mode_state<T> mixed_mode(const pseudo_mode_constants<T>& c,
                                const pseudo_mode_openings<T>& o) {
-  return mixed_mode(o.opening_I, o.opening_II, c.K_I, o.K_II, c.delta_e_I, c.delta_e_II, c.G_f_I,
+  return mixed_mode<EnergyWeighted>(o.opening_I, o.opening_II, c.K_I, o.K_II, c.delta_e_I, c.delta_e_II, c.G_f_I,
                     c.G_f_II);
 }
 

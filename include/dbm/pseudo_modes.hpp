@@ -9,6 +9,7 @@
 // the cohesive law relates stress to opening as the paper states (section 2.3.1).
 #pragma once
 
+#include <dbm/detail/branch_free_math.hpp>
 #include <dbm/detail/constants.hpp>
 #include <dbm/error.hpp>
 
@@ -241,4 +242,60 @@ DBM_INLINE pseudo_mode_openings<T> pseudo_modes(const pseudo_mode_constants<T>& 
   return o;
 }
 
+
+/// The energy-conjugate pseudo modes of effect::energy_conjugate
+/// (docs/model.md section 4.1): the mode II* opening and stiffness defined by
+/// the beam's own transverse elastic energy, so that the law's energy
+/// K~ delta~^2 / 2 per unit area is what the beam stores and a beam dissipates
+/// the law's G~_f in every mode.  With s = (theta_1 + theta_2) / 2 (S shape:
+/// shear) and c = (theta_1 - theta_2) / 2 (C shape: bending) in each bending
+/// plane, the Euler-Bernoulli energy splits without cross term,
+///   U_shear = 3 EI2_L0 |s|^2,  U_bending = EI2_L0 |c|^2,  U_torsion = GJ_L0 theta_t^2 / 2,
+/// and, with U the sum of the parts the model has (ModeII: shear and bending;
+/// Torsion: torsion) and A = EA_L0 / K_I the section the constants imply,
+///   K_II = (K_shear U_shear + K_bending U_bending + K_torsion U_torsion) / U
+///   b    = sqrt(2 U / (A K_II)),       so that U = A K_II b^2 / 2.
+/// Eq 10's three stiffnesses stay, weighted by energy instead of force; a
+/// pure mechanism gives its own: b = L0 |s| (the transverse offset of the
+/// S shape), r |c| (C shape), r |theta_t| / 2 (torsion) for the default
+/// K_shear.  b is first order in the rotations, like a.  No curvilinear
+/// excess is formed.  delta_sb and delta_t hold b's energy shares of shear
+/// plus bending and of torsion (they sum to b).  The rotations are scaled by
+/// one power of two before squaring (b is of degree 1 in them): tiny
+/// rotations neither underflow nor lose b.  theta_*: the end rotations
+/// relative to the chord and the twist (beam kinematics).
+template <bool ModeII, bool Torsion, class T>
+DBM_INLINE pseudo_mode_openings<T> energy_conjugate_modes(
+    const pseudo_mode_constants<T>& c, const T& EA_L0, const T& EI2_L0, const T& GJ_L0,
+    const T& elongation, const T& theta_y1, const T& theta_z1, const T& theta_y2,
+    const T& theta_z2, const T& theta_t) {
+  using std::abs;
+  using std::max;
+  const T l1 = (ModeII ? T(abs(theta_y1) + abs(theta_y2) + abs(theta_z1) + abs(theta_z2)) : T(0)) +
+               (Torsion ? T(abs(theta_t)) : T(0));
+  const T sc = detail::inverse_exponent_scale(l1);
+  // Scaled first (exact): halving a subnormal rotation would round.
+  const T y1 = theta_y1 * sc, y2 = theta_y2 * sc, z1 = theta_z1 * sc, z2 = theta_z2 * sc;
+  const T sy = T(0.5) * (y1 + y2), sz = T(0.5) * (z1 + z2);
+  const T cy = T(0.5) * (y1 - y2), cz = T(0.5) * (z1 - z2);
+  const T tt = theta_t * sc;
+  const T U_s = ModeII ? T(T(3) * EI2_L0 * (sy * sy + sz * sz)) : T(0);
+  const T U_b = ModeII ? T(EI2_L0 * (cy * cy + cz * cz)) : T(0);
+  const T U_t = Torsion ? T(T(0.5) * GJ_L0 * (tt * tt)) : T(0);
+  const T U = U_s + U_b + U_t;
+  // Selects between computed values (safe denominators): vectorises in loops.
+  const bool opened = U > T(0);
+  const T inv_U = T(1) / (opened ? U : T(1));
+  const T w_s = U_s * inv_U, w_b = U_b * inv_U, w_t = U_t * inv_U;
+  const T K_weighted = w_s * c.K_shear + w_b * c.K_bending + w_t * c.K_torsion;
+  pseudo_mode_openings<T> o;
+  o.opening_I = max(elongation, T(0));
+  // No mode II* energy takes K_bending, as eq 10's guard does.
+  o.K_II = opened ? K_weighted : c.K_bending;
+  const T b = detail::kernel_sqrt(T(T(2) * (U / EA_L0) * (c.K_I / o.K_II))) / sc;
+  o.opening_II = b;
+  o.delta_sb = b * (w_s + w_b);
+  o.delta_t = b * w_t;
+  return o;
+}
 }  // namespace dbm

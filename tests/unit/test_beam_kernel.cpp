@@ -137,11 +137,14 @@ void compare_all_bits() {
   compare_bits<T, dbm::model<fx::all | fx::printed_closure | fx::smooth_closure | fx::damage_factor>>(h, &broken);
   compare_bits<T, dbm::model<fx::all | fx::printed_closure | fx::host_contact>>(h, &broken);
   compare_bits<T, dbm::model<fx::all | fx::host_contact>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all | fx::energy_conjugate>>(h, &broken);
+  compare_bits<T, dbm::model<fx::damage | fx::torsion | fx::energy_conjugate>>(h, &broken);
   // The staged loop (one loop per stage over blocks; 7 leaves a partial block).
   compare_bits<T, dbm::model<fx::none>, dbm::staged_loop<128>>(h, &broken);
   compare_bits<T, dbm::model<>, dbm::staged_loop<128>>(h, &broken);
   compare_bits<T, dbm::model<>, dbm::staged_loop<7>>(h, &broken);
   compare_bits<T, dbm::model<fx::all | fx::damage_factor>, dbm::staged_loop<7>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all | fx::energy_conjugate>, dbm::staged_loop<7>>(h, &broken);
   compare_bits<T, dbm::model<fx::all | fx::printed_closure | fx::smooth_closure | fx::damage_factor>,
                dbm::staged_loop<128>>(h, &broken);
   // The histories do reach rupture (and then keep going: broken beams compared too).
@@ -213,6 +216,7 @@ TEST_CASE_TEMPLATE("update_beams and update_beam give the same bits at large twi
     check_model(dbm::model<fx::damage>{}, broken);
     check_model(dbm::model<>{}, broken);
     check_model(dbm::model<fx::all | fx::damage_factor>{}, broken);
+    check_model(dbm::model<fx::all | fx::energy_conjugate>{}, broken);
     check_model(dbm::model<fx::all | fx::printed_closure | fx::smooth_closure | fx::damage_factor>{}, broken);
   }
   MESSAGE(cases << " cases");
@@ -469,12 +473,10 @@ TEST_CASE_TEMPLATE("contract: zero work over a closed elastic path", P, DBM_CONT
   CHECK(std::fabs(work) <= (sizeof(T) == 4 ? 1e-2 : 1e-4) * energy_max);
 }
 
-TEST_CASE_TEMPLATE("contract: the energy identity, work = stored + dissipated, to rupture", P,
-                   DBM_CONTRACT_ENTRIES) {
-  using T = typename P::first_type;
-  using E = typename P::second_type;
-  using Model = dbm::model<fx::damage | fx::mode_II | fx::torsion>;
-  INFO(std::string(E::name));
+namespace {
+
+template <class T, class E, class Model>
+void check_energy_identity() {
   // Stretch with bending and twist, monotone, to rupture; the work of the
   // loads by the trapezoid rule against the stored energy plus the dissipated
   // energies (first order in the step while the damage grows).
@@ -511,9 +513,21 @@ TEST_CASE_TEMPLATE("contract: the energy identity, work = stored + dissipated, t
   REQUIRE(beams[0].damage.broken);
   const double stored = double(dbm::stored_energy<Model>(beams[0], end[0], end[1]));
   const double dissipated = double(beams[0].dissipated_I + beams[0].dissipated_II);
-  MESSAGE(std::string(E::name) << ": work " << work << ", stored " << stored << ", dissipated " << dissipated);
+  MESSAGE(std::string(E::name) << std::string(Model::energy_conjugate ? ", energy-conjugate" : "") << ": work " << work
+                               << ", stored " << stored << ", dissipated " << dissipated);
   CHECK(dissipated > 0);
   CHECK(std::fabs(work - (stored + dissipated)) <= 0.03 * dissipated);
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("contract: the energy identity, work = stored + dissipated, to rupture", P,
+                   DBM_CONTRACT_ENTRIES) {
+  using T = typename P::first_type;
+  using E = typename P::second_type;
+  INFO(std::string(E::name));
+  check_energy_identity<T, E, dbm::model<fx::damage | fx::mode_II | fx::torsion>>();
+  check_energy_identity<T, E, dbm::model<fx::damage | fx::mode_II | fx::torsion | fx::energy_conjugate>>();
 }
 
 // ---- the closure's energy (docs/model.md section 7) --------------------------------

@@ -165,3 +165,33 @@ TEST_CASE_TEMPLATE("G~_f is monotone in beta and bounded by the pure energies (p
     previous = m.fracture_energy;
   }
 }
+
+TEST_CASE_TEMPLATE("energy-weighted K~: K~ delta~^2 = K_I a^2 + K_II b^2, exact pure modes", T, float, double) {
+  const T eps = std::numeric_limits<T>::epsilon();
+  const T K_I = T(5.3e13), K_II = T(1.7e13), de_I = T(2.9e-7), de_II = T(8 * 2.9e-7), G_I = T(60), G_II = T(480);
+  auto m = dbm::mixed_mode<true>(T(1e-6), T(0), K_I, K_II, de_I, de_II, G_I, G_II);
+  CHECK(m.stiffness == K_I);
+  m = dbm::mixed_mode<true>(T(0), T(1e-6), K_I, K_II, de_I, de_II, G_I, G_II);
+  CHECK(m.stiffness == K_II);
+  m = dbm::mixed_mode<true>(T(0), T(0), K_I, K_II, de_I, de_II, G_I, G_II);
+  CHECK(m.stiffness == K_I);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (double scale : {1e-30, 1e-8, 1.0, 1e30}) {
+    for (int k = 0; k < 100; ++k) {
+      const T a = T(scale * u(rng)), b = T(scale * u(rng) * (k % 7 == 0 ? 1e-6 : 1));
+      const auto e = dbm::mixed_mode<true>(a, b, K_I, K_II, de_I, de_II, G_I, G_II);
+      const auto p = dbm::mixed_mode(a, b, K_I, K_II, de_I, de_II, G_I, G_II);
+      // Same opening, limit and energies as the published projection; only K~ differs.
+      CHECK(e.opening == p.opening);
+      CHECK(e.elastic_limit == p.elastic_limit);
+      CHECK(e.fracture_energy == p.fracture_energy);
+      // The energy mean, never above the quadratic mean (so the set-up's
+      // snap-back bound holds for the variant too).
+      const long double la = a, lb = b;
+      const long double want = (K_I * la * la + K_II * lb * lb) / (la * la + lb * lb);
+      DBM_CHECK_CLOSE(e.stiffness, want, 8 * eps, 0);
+      CHECK(e.stiffness <= p.stiffness * (1 + 4 * eps));
+    }
+  }
+}

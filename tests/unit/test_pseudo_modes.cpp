@@ -283,3 +283,99 @@ TEST_CASE_TEMPLATE("closure engages its transverse restore over the closing dept
   const double tol = std::is_same_v<T, float> ? 1e-3 : 1e-7;
   DBM_CHECK_CLOSE(double(c.normal_force), dE, tol, 0);
 }
+
+// ---- the energy-conjugate variant (docs/model.md section 4.1) -------------------------
+
+namespace {
+
+/// The beam's undamaged transverse energy from its end rotations and twist, in
+/// long double from the section's stiffnesses (the Euler-Bernoulli quadratic
+/// form, not its split): the energy the variant's opening must store.
+template <class T>
+long double transverse_energy(const dbm::beam_section<T>& s, long double ty1, long double tz1,
+                              long double ty2, long double tz2, long double tt) {
+  const long double pi = 3.14159265358979323846264338327950288L, r = s.radius;
+  const long double I = pi * r * r * r * r / 4, J = 2 * I, E = s.E0, G = E / (2 * (1 + (long double)s.nu));
+  const long double EI2_L0 = 2 * E * I / s.L0, GJ_L0 = G * J / s.L0;
+  return EI2_L0 * (ty1 * ty1 + ty1 * ty2 + ty2 * ty2 + tz1 * tz1 + tz1 * tz2 + tz2 * tz2) +
+         GJ_L0 * tt * tt / 2;
+}
+
+template <class T>
+dbm::pseudo_mode_openings<T> conjugate(const dbm::beam_section<T>& s, const dbm::pseudo_mode_constants<T>& c,
+                                       T elongation, T ty1, T tz1, T ty2, T tz2, T tt) {
+  const long double pi = 3.14159265358979323846264338327950288L, r = s.radius;
+  const long double A = pi * r * r, I = pi * r * r * r * r / 4;
+  const T EA_L0 = T(s.E0 * A / s.L0), EI2_L0 = T(2 * s.E0 * I / s.L0);
+  const T GJ_L0 = T(s.E0 / (2 * (1 + (long double)s.nu)) * 2 * I / s.L0);
+  return dbm::energy_conjugate_modes<true, true>(c, EA_L0, EI2_L0, GJ_L0, elongation, ty1, tz1, ty2, tz2, tt);
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("energy-conjugate modes: each mechanism's opening and stiffness", T, float, double) {
+  const auto s = section<T>();
+  const auto c = dbm::make_pseudo_mode_constants(s, params<T>());
+  const T eps = std::numeric_limits<T>::epsilon();
+  const T th = T(3e-4);
+  // S shape (both ends turned alike against the chord): the transverse offset L0 theta.
+  auto o = conjugate(s, c, T(0), T(0), th, T(0), th, T(0));
+  DBM_CHECK_CLOSE(o.opening_II, s.L0 * th, 16 * eps, 0);
+  DBM_CHECK_CLOSE(o.K_II, c.K_shear, 16 * eps, 0);
+  CHECK(o.delta_t == 0);
+  // C shape: r theta.
+  o = conjugate(s, c, T(0), -th, T(0), th, T(0), T(0));
+  DBM_CHECK_CLOSE(o.opening_II, s.radius * th, 16 * eps, 0);
+  DBM_CHECK_CLOSE(o.K_II, c.K_bending, 16 * eps, 0);
+  // Torsion: r theta / 2, K_torsion.
+  o = conjugate(s, c, T(0), T(0), T(0), T(0), T(0), th);
+  DBM_CHECK_CLOSE(o.opening_II, s.radius * th / 2, 16 * eps, 0);
+  DBM_CHECK_CLOSE(o.K_II, c.K_torsion, 16 * eps, 0);
+  DBM_CHECK_CLOSE(o.delta_t, o.opening_II, 16 * eps, 0);
+  // Nothing transverse: b = 0 and eq 10's guard K_bending; a is the Macaulay bracket.
+  o = conjugate(s, c, T(-1e-6), T(0), T(0), T(0), T(0), T(0));
+  CHECK(o.opening_II == 0);
+  CHECK(o.opening_I == 0);
+  CHECK(o.K_II == c.K_bending);
+  o = conjugate(s, c, T(2e-6), T(0), T(0), T(0), T(0), T(0));
+  CHECK(o.opening_I == T(2e-6));
+}
+
+TEST_CASE_TEMPLATE("energy-conjugate modes: A K_II b^2 / 2 is the beam's transverse energy, any rotations",
+                   T, float, double) {
+  const auto s = section<T>();
+  const auto c = dbm::make_pseudo_mode_constants(s, params<T>());
+  const long double pi = 3.14159265358979323846264338327950288L, A = pi * (long double)s.radius * s.radius;
+  const T eps = std::numeric_limits<T>::epsilon();
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double worst = 0;
+  long non_finite = 0, outside = 0;
+  // Magnitudes from the smallest normal (and subnormal) to half a turn.
+  for (double scale : {1e-300, 1e-40, 1e-30, 1e-12, 1e-6, 1e-3, 1.0, 3.0}) {
+    for (int trial = 0; trial < 200; ++trial) {
+      const T r[5] = {T(scale * u(rng)), T(scale * u(rng)), T(scale * u(rng)), T(scale * u(rng)),
+                      T(scale * u(rng) * (trial % 5 == 0 ? 0 : 1))};
+      const auto o = conjugate(s, c, T(0), r[0], r[1], r[2], r[3], r[4]);
+      non_finite += !std::isfinite(double(o.opening_II)) || !std::isfinite(double(o.K_II));
+      outside += o.K_II < std::min({c.K_shear, c.K_bending, c.K_torsion}) ||
+                 o.K_II > std::max({c.K_shear, c.K_bending, c.K_torsion});
+      const long double U = transverse_energy(s, r[0], r[1], r[2], r[3], r[4]);
+      // Compare b with sqrt(2 U / (A K_II)): U itself underflows for tiny rotations.
+      if (!(U > 0) || !std::isnormal(double(U))) {
+        // Below the scalar's range the energy is 0 but b must not be: it is of degree 1.
+        if (r[0] != 0 || r[1] != 0) CHECK(o.opening_II > 0);
+        continue;
+      }
+      const long double b = std::sqrt(2 * U / (A * (long double)o.K_II));
+      // A subnormal b (float, rotations of 1e-40) holds only its few bits.
+      const long double err = std::fabs(o.opening_II - b) - 4 * std::numeric_limits<T>::denorm_min();
+      worst = std::max(worst, double(std::max(err, 0.0L) / b));
+      DBM_CHECK_CLOSE(o.delta_sb + o.delta_t, o.opening_II, 8 * eps, 0);
+    }
+  }
+  MESSAGE("worst relative b error " << worst);
+  CHECK(non_finite == 0);
+  CHECK(outside == 0);
+  CHECK(worst <= 64 * eps);
+}
