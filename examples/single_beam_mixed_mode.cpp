@@ -5,7 +5,11 @@
 //   single_beam_mixed_mode [--out DIR] [--steps N] [--betas N] [--quick] [--float]
 //
 // Writes DIR/single_beam.csv (beta,Gf_mixed,Gf_I_part,Gf_II_part,W_dissipated,W_I,W_II;
-// J/m^2 of beam section; beta = inf written as inf) and DIR/summary.json.  The
+// J/m^2 of beam section; beta = inf written as inf), DIR/single_beam_paths.csv
+// (proportional paths in tension with torsion, C-shaped bending, S-shaped shear
+// and random directions, for the published law and the energy-conjugate
+// variant: family,phi,seed,law,beta_onset,beta_break,Gf_onset,promise,
+// promise_break,W_dissipated,W_kernel,broke) and DIR/summary.json.  The
 // common options --seed, --elements, --threads and --vtk-every are accepted and
 // have no effect (one beam, no randomness): the summary lists them as unused.
 // scripts/plot_single_beam.py turns the CSV into single_beam.png.
@@ -79,6 +83,55 @@ int main(int argc, char** argv) {
     return 1;
   }
 
+  // Proportional paths in every mode, for the published law and the
+  // energy-conjugate variant (docs/single-beam.md, "Every mode").
+  namespace fx = dbm::effect;
+  using published = dbm::model<fx::damage | fx::mode_II | fx::torsion>;
+  using conjugate = dbm::model<fx::damage | fx::mode_II | fx::torsion | fx::energy_conjugate>;
+  using dbm::verify::path_family;
+  const std::string paths_path = out_dir + "/single_beam_paths.csv";
+  std::ofstream paths(paths_path);
+  paths << "family,phi,seed,law,beta_onset,beta_break,Gf_onset,promise,promise_break,W_dissipated,"
+           "W_kernel,broke\n";
+  paths.precision(10);
+  double worst_conjugate = 0, worst_conjugate_random = 0;
+  auto run_path = [&](path_family f, double phi, unsigned seed) {
+    const auto path = dbm::verify::family_path(f, setup, phi, seed);
+    for (int law = 0; law < 2; ++law) {
+      const auto r = use_float ? (law == 0 ? dbm::verify::run_single_beam_path<published, float>(setup, path)
+                                           : dbm::verify::run_single_beam_path<conjugate, float>(setup, path))
+                               : (law == 0 ? dbm::verify::run_single_beam_path<published, double>(setup, path)
+                                           : dbm::verify::run_single_beam_path<conjugate, double>(setup, path));
+      all_broke = all_broke && r.broke;
+      if (law == 1) {
+        // Constant mixity: the promise; a drifting one (random): between its ends.
+        const double lo = std::min(r.promise, r.promise_break), hi = std::max(r.promise, r.promise_break);
+        const double dev = r.W_dissipated < lo ? 1 - r.W_dissipated / lo
+                                               : (r.W_dissipated > hi ? r.W_dissipated / hi - 1 : 0.0);
+        double& worst = f == path_family::random_direction ? worst_conjugate_random : worst_conjugate;
+        worst = std::max(worst, dev);
+      }
+      paths << dbm::verify::path_family_name(f) << ',';
+      if (f == path_family::random_direction) paths << "nan";
+      else paths << phi;
+      paths << ',' << seed << ',' << (law == 0 ? "published" : "energy_conjugate") << ',' << r.beta_onset
+            << ',' << r.beta_break << ',' << r.Gf_onset << ',' << r.promise << ',' << r.promise_break
+            << ',' << r.W_dissipated << ',' << r.W_kernel << ',' << (r.broke ? 1 : 0) << '\n';
+    }
+  };
+  const int n_phi = opt.quick ? 7 : 19, n_random = opt.quick ? 6 : 24;
+  for (path_family f : {path_family::tension_torsion, path_family::tension_bending, path_family::tension_shear})
+    for (int i = 0; i < n_phi; ++i) run_path(f, 1.5707963267948966 * i / (n_phi - 1), 0);
+  for (int seed = 0; seed < n_random; ++seed) run_path(path_family::random_direction, 0.0, unsigned(seed));
+  paths.close();
+  if (!paths) {
+    std::fprintf(stderr, "writing %s failed\n", paths_path.c_str());
+    return 1;
+  }
+  std::printf("paths in every mode: energy-conjugate variant against its promise: max deviation %.3e "
+              "(torsion, bending, shear), %.3e outside the promise range (random directions)\n",
+              worst_conjugate, worst_conjugate_random);
+
   std::vector<std::string> unused;
   for (const char* o : {"--seed", "--elements", "--threads", "--vtk-every"}) {
     unused.push_back(o);
@@ -97,12 +150,17 @@ int main(int argc, char** argv) {
       .set("all_broke", all_broke)
       .set("max_rel_dev_W_vs_predicted", worst_vs_predicted)
       .set("max_rel_dev_kernel_vs_work", worst_kernel)
+      .set("paths_phis", n_phi)
+      .set("paths_random", n_random)
+      .set("max_rel_dev_energy_conjugate_vs_promise", worst_conjugate)
+      .set("max_rel_dev_energy_conjugate_random_vs_promise_range", worst_conjugate_random)
       .set_options(opt)
       .set("unused_options", unused);
   summary.write(out_dir);
   const double wall = summary.json()["wall_s"];
   std::printf("max |W / W_predicted - 1| = %.3e, max |kernel / work - 1| = %.3e, all broke: %s\n",
               worst_vs_predicted, worst_kernel, all_broke ? "yes" : "NO");
-  std::printf("wrote %s and %s/summary.json (%.2f s)\n", csv_path.c_str(), out_dir.c_str(), wall);
+  std::printf("wrote %s, %s and %s/summary.json (%.2f s)\n", csv_path.c_str(), paths_path.c_str(),
+              out_dir.c_str(), wall);
   return all_broke ? 0 : 1;
 }

@@ -4,6 +4,7 @@
 #include "support.hpp"
 
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace {
@@ -94,4 +95,82 @@ TEST_CASE("single beam: the dissipation converges with the number of increments"
     CHECK(std::abs(f.W_dissipated / f.W_predicted - 1) <
           0.5 * std::abs(c.W_dissipated / c.W_predicted - 1) + 1e-9);
   }
+}
+
+// ---- every mode: proportional paths, the published law and the energy-conjugate
+// variant (docs/single-beam.md, "Every mode") ---------------------------------------
+
+namespace {
+namespace fx = dbm::effect;
+using published = dbm::model<fx::damage | fx::mode_II | fx::torsion>;
+using conjugate = dbm::model<fx::damage | fx::mode_II | fx::torsion | fx::energy_conjugate>;
+using dbm::verify::path_family;
+}  // namespace
+
+TEST_CASE_TEMPLATE("single beam, every mode: the energy-conjugate variant dissipates its promise", T, float,
+                   double) {
+  dbm::verify::single_beam_setup s;
+  s.steps = 2000;
+  // Double: within 1e-3 of G~_f - K~ de~ lambda / 100 at every mixity of the
+  // three families with a constant mixity (measured 1.5e-6 at 20000
+  // increments); float: the same bound.
+  double worst = 0;
+  for (path_family f : {path_family::tension_torsion, path_family::tension_bending, path_family::tension_shear}) {
+    for (int i = 0; i <= 12; ++i) {
+      const double phi = 1.5707963267948966 * i / 12;
+      const auto r = dbm::verify::run_single_beam_path<conjugate, T>(s, dbm::verify::family_path(f, s, phi));
+      const std::string family = dbm::verify::path_family_name(f);
+      CAPTURE(family);
+      CAPTURE(phi);
+      REQUIRE(r.broke);
+      // The mixity is the family's tan(phi) and does not drift.
+      if (i < 12) {
+        // The elongation comes from positions: rounding of eps L0 against an
+        // opening of de_I = eps_e_I L0 at onset.
+        const double rounding = 4 * std::numeric_limits<T>::epsilon() / s.eps_e_I;
+        DBM_CHECK_CLOSE(r.beta_onset, std::tan(phi), 1e-4 + rounding, 1e-6);
+        DBM_CHECK_CLOSE(r.beta_break, r.beta_onset, 1e-4 + rounding, 1e-9);
+      } else {
+        CHECK(std::isinf(r.beta_onset));
+        CHECK(std::isinf(r.beta_break));
+      }
+      worst = std::max(worst, std::abs(r.W_dissipated / r.promise - 1));
+      DBM_CHECK_CLOSE(r.W_dissipated, r.promise, 1e-3, 0);
+    }
+  }
+  MESSAGE("worst |W / promise - 1| = " << worst);
+  // Random directions of all seven rates: up to 0.1 rad of rotation at rupture,
+  // where the kinematics' angles leave proportionality at second order, so the
+  // mixity drifts by up to 4% between onset and break.  The dissipation stays
+  // within 1% of the promise at onset (measured 0.6%).
+  for (unsigned seed = 0; seed < 8; ++seed) {
+    const auto r = dbm::verify::run_single_beam_path<conjugate, T>(
+        s, dbm::verify::family_path(path_family::random_direction, s, 0, seed));
+    CAPTURE(seed);
+    REQUIRE(r.broke);
+    DBM_CHECK_CLOSE(r.W_dissipated, r.promise, 1e-2, 0);
+  }
+}
+
+TEST_CASE("single beam, every mode: what the published law dissipates (measured, so that a change is seen)") {
+  dbm::verify::single_beam_setup s;
+  s.steps = 2000;
+  auto ratio = [&](path_family f, double phi) {
+    const auto r = dbm::verify::run_single_beam_path<published, double>(s, dbm::verify::family_path(f, s, phi));
+    REQUIRE(r.broke);
+    return r.W_dissipated / r.promise;
+  };
+  const double half_pi = 1.5707963267948966;
+  // Pure tension: the promise.
+  CHECK(std::abs(ratio(path_family::tension_torsion, 0) - 1) < 1e-3);
+  // Pure torsion: a quarter (the beam's torsional traction stiffness is K_torsion / 4).
+  CHECK(std::abs(ratio(path_family::tension_torsion, half_pi) - 0.25) < 1e-3);
+  // Pure C-shaped bending and S-shaped shear of this beam (L0 / r = 10): the
+  // mode II* opening is of second order in the rotations, the energy stored at
+  // its elastic limit far above the law's (measured 33.8 and 227.6 times the
+  // promise at 20000 increments).
+  const double C = ratio(path_family::tension_bending, half_pi), S = ratio(path_family::tension_shear, half_pi);
+  MESSAGE("published law, pure bending: " << C << " x the promise, pure shear: " << S);
+  CHECK(std::abs(C / 33.84 - 1) < 0.02);
+  CHECK(std::abs(S / 227.6 - 1) < 0.02);
 }
