@@ -1,7 +1,7 @@
 // One integrator step of the paper's cylinder (5700 and 22000 elements) and its
 // phases: the beam loop, the gather, the element update; 1 and 2 threads;
-// the full DBM model and elastic beams; and, beside the elastic beam loop, a
-// plain hand-written elastic loop over the same arrays (what the effects
+// the full DBM model, its energy-conjugate variant and elastic beams; and,
+// beside the elastic beam loop, a plain hand-written elastic loop over the same arrays (what the effects
 // switched off must not cost more than).  Counters: ns_per_beam and
 // ns_per_element, real time per step divided by the beam or element count.
 #include <dbm/lattice.hpp>
@@ -150,6 +150,8 @@ void BM_plain_elastic_beam_loop(benchmark::State& state) {
 
 using full = dbm::model<>;
 using elastic = dbm::model<fx::none>;
+/// The energy-conjugate law (docs/model.md section 4.1): no curvilinear excess.
+using conjugate = dbm::model<fx::all | fx::energy_conjugate>;
 
 // update_beams over the lattice's arrays in each loop shape (beam_arrays.hpp),
 // 1 thread: the fused loop against the staged one, in one binary.
@@ -193,6 +195,8 @@ DBM_BENCH_PHASE(double, full, step)
 DBM_BENCH_PHASE(double, full, beams)
 DBM_BENCH_PHASE(double, full, gather)
 DBM_BENCH_PHASE(double, full, elements)
+DBM_BENCH_PHASE(double, conjugate, step)
+DBM_BENCH_PHASE(double, conjugate, beams)
 DBM_BENCH_PHASE(double, elastic, step)
 DBM_BENCH_PHASE(double, elastic, beams)
 DBM_BENCH_PHASE(float, full, step)

@@ -270,14 +270,17 @@ private:
 };
 
 /// --effects: the paper's model (all), the same without one of its effects
-/// (docs/accuracy-cost.md, section "Effects"), or with the printed closure
-/// (docs/model.md section 7): f(model{}) for the chosen one.
+/// (docs/accuracy-cost.md, section "Effects"), with the printed closure
+/// (docs/model.md section 7) or with the energy-conjugate law (section 4.1):
+/// f(model{}) for the chosen one.
 inline void add_effects_option(CLI::App& app, std::string& effects) {
   app.add_option("--effects", effects,
                  "all (paper), no_torsion, no_mode_II (no curvilinear excess), no_closure, "
-                 "mode_I (damage and closure only), printed_closure (the paper's eq 13-14, which creates energy)")
-      ->capture_default_str()->check(
-          CLI::IsMember({"all", "no_torsion", "no_mode_II", "no_closure", "mode_I", "printed_closure"}));
+                 "mode_I (damage and closure only), printed_closure (the paper's eq 13-14, which creates energy), "
+                 "energy_conjugate (all, with the variant of the law that dissipates G~_f in every mode: "
+                 "docs/model.md section 4.1)")
+      ->capture_default_str()->check(CLI::IsMember(
+          {"all", "no_torsion", "no_mode_II", "no_closure", "mode_I", "printed_closure", "energy_conjugate"}));
 }
 
 /// Extra: scene effects every variant keeps (planar, damage_factor for the plates).
@@ -290,6 +293,7 @@ auto with_effects(const std::string& effects, F&& f) -> decltype(f(dbm::model<db
   if (effects == "no_closure") return f(dbm::model<fx::damage | fx::mode_II | fx::torsion | Extra>{});
   if (effects == "mode_I") return f(dbm::model<fx::damage | fx::closure | Extra>{});
   if (effects == "printed_closure") return f(dbm::model<fx::all | fx::printed_closure | Extra>{});
+  if (effects == "energy_conjugate") return f(dbm::model<fx::all | fx::energy_conjugate | Extra>{});
   throw std::invalid_argument("--effects: unknown choice '" + effects + "'");
 }
 
