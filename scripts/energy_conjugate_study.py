@@ -7,7 +7,7 @@ options.  Runs what is missing (a case whose summary.json exists is kept), then
 writes docs/energy-conjugate.md and docs/img/energy_conjugate_*.png.
 
 usage: scripts/energy_conjugate_study.py [--build DIR] [--out DIR] [--only PREFIX]
-                                         [--report-only]
+                                         [--threads N] [--report-only]
        (Debian's python3-matplotlib)
 --only runs the cases whose name starts with PREFIX (e.g. tension_1700); the
 report covers every case found.  Prints each run's wall time and the total.
@@ -45,6 +45,9 @@ def cases():
             out.append((f"compression_1700_{ends}_{law}", "cylinder_compression",
                         ["--elements", "1700", "--seed", "1", "--speed", "0.0125", "--ends", ends,
                          "--effects", law]))
+        out.append((f"compression_5700_free_{law}", "cylinder_compression",
+                    ["--elements", "5700", "--seed", "1", "--speed", "0.0125", "--ends", "free",
+                     "--effects", law]))
         for a in (1, 2, 4, 8, 16):
             out.append((f"alpha_tension_a{a}_{law}", "cylinder_tension",
                         ["--elements", "1700", "--seed", "1", "--speed", "0.1", "--alpha", str(a),
@@ -64,7 +67,7 @@ def machine():
     return f"{model}, {os.cpu_count()} cores, {benchlib.vector_width()}"
 
 
-def run(build, out_dir, only):
+def run(build, out_dir, only, threads):
     os.makedirs(out_dir, exist_ok=True)
     with open(os.path.join(out_dir, "machine.txt"), "a") as f:
         f.write(f"{time.strftime('%Y-%m-%d %H:%M')}: {machine()}\n")
@@ -75,7 +78,7 @@ def run(build, out_dir, only):
         d = os.path.join(out_dir, name)
         if os.path.exists(os.path.join(d, "summary.json")):
             continue
-        cmd = [os.path.join(build, "examples", program), *args, "--threads", "2", "--out", d]
+        cmd = [os.path.join(build, "examples", program), *args, "--threads", str(threads), "--out", d]
         t0 = time.time()
         r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         wall = time.time() - t0
@@ -221,14 +224,14 @@ def report(out_dir):
                   f"Tension, {n} elements, seed 1, 1.6 mm/s"):
             pics.append(f"![tension {n}](img/energy_conjugate_tension_{n}.png)")
     # Compression.
-    c = ["| ends | published: peak (MPa) | balance error | energy-conjugate: peak (MPa) | balance error |",
-         "|---|---:|---:|---:|---:|"]
-    for ends in ("free", "clamped"):
+    c = ["| elements | ends | published: peak (MPa) | balance error | energy-conjugate: peak (MPa) | balance error |",
+         "|---:|---|---:|---:|---:|---:|"]
+    for n, ends in ((1700, "free"), (1700, "clamped"), (5700, "free")):
         cells = []
         for law, _ in LAWS:
-            r = row(load(out_dir, f"compression_1700_{ends}_{law}"), compression=True)
+            r = row(load(out_dir, f"compression_{n}_{ends}_{law}"), compression=True)
             cells.append(f"{cell(r, 'peak', '.2f')} | {'' if r is None else fmt(r['err'], '.1e')}")
-        c.append(f"| {ends} | {cells[0]} | {cells[1]} |")
+        c.append(f"| {n} | {ends} | {cells[0]} | {cells[1]} |")
     dst = os.path.join(img, "energy_conjugate_compression_1700.png")
     if curves(out_dir, [f"compression_1700_{e}_{law}" for e in ("free", "clamped") for law, _ in LAWS],
               [f"{e}, {l}" for e in ("free", "clamped") for _, l in LAWS], dst,
@@ -259,12 +262,13 @@ def report(out_dir):
                        "damages (the small Voronoi faces' beams, `docs/lattice.md`) and eq 11's G~_f itself, "
                        "which rises to alpha G_f,I* for a beam that fails in mode II*. Up to half the peak "
                        f"on the way down: {ph:.0f} -> {vh:.0f} J/m^2 ({vh / ph - 1:+.1%}).")
-    for law, label in LAWS:
-        fr = row(load(out_dir, f"compression_1700_free_{law}"), compression=True)
-        tm = means.get((1700, law))
-        if fr and fr["holds"] and tm:
-            say.append(f"* Compression / tension, 1700 elements, free ends, {label}: "
-                       f"{fr['peak'] / (sum(x[0] for x in tm) / len(tm)):.1f} (paper: about 10).")
+    for n in (1700, 5700):
+        for law, label in LAWS:
+            fr = row(load(out_dir, f"compression_{n}_free_{law}"), compression=True)
+            tm = means.get((n, law))
+            if fr and fr["holds"] and tm:
+                say.append(f"* Compression / tension, {n} elements, free ends, {label}: "
+                           f"{fr['peak'] / (sum(x[0] for x in tm) / len(tm)):.1f} (paper: about 10).")
     for law, label in LAWS:
         pk = [r["peak"] for r in (row(load(out_dir, f"alpha_tension_a{al}_{law}")) for al in (1, 2, 4, 8))
               if r and r["holds"]]
@@ -315,7 +319,7 @@ def report(out_dir):
         "",
         *split,
         "",
-        "## Compression, free and clamped ends (Fig. 14-16)",
+        "## Compression, free and clamped ends (Fig. 14-16), 12.5 mm/s, seed 1",
         "",
         *c,
         "",
@@ -339,9 +343,10 @@ def main():
     ap.add_argument("--out", default=os.path.join(root, "results", "energy_conjugate"))
     ap.add_argument("--only", default="")
     ap.add_argument("--report-only", action="store_true")
+    ap.add_argument("--threads", type=int, default=2)
     o = ap.parse_args()
     if not o.report_only:
-        run(o.build, o.out, o.only)
+        run(o.build, o.out, o.only, o.threads)
     report(o.out)
 
 
