@@ -1,8 +1,8 @@
 // One integrator step of the paper's cylinder (5700 and 22000 elements) and its
 // phases: the beam loop, the gather, the element update; 1 and 2 threads;
 // the full DBM model, its energy-conjugate variant and elastic beams; and,
-// beside the elastic beam loop, a plain hand-written elastic loop over the same arrays (what the effects
-// switched off must not cost more than).  Counters: ns_per_beam and
+// beside the elastic beam loop, a plain hand-written elastic loop over the
+// same arrays (what the effects switched off must not cost more than).  Counters: ns_per_beam and
 // ns_per_element, real time per step divided by the beam or element count.
 #include <dbm/lattice.hpp>
 #include <dbm/lattice/specimen.hpp>

@@ -97,11 +97,13 @@ int main(int argc, char** argv) {
   double worst_conjugate = 0, worst_conjugate_random = 0;
   auto run_path = [&](path_family f, double phi, unsigned seed) {
     const auto path = dbm::verify::family_path(f, setup, phi, seed);
+    auto run = [&](auto model) {
+      using M = decltype(model);
+      return use_float ? dbm::verify::run_single_beam_path<M, float>(setup, path)
+                       : dbm::verify::run_single_beam_path<M, double>(setup, path);
+    };
     for (int law = 0; law < 2; ++law) {
-      const auto r = use_float ? (law == 0 ? dbm::verify::run_single_beam_path<published, float>(setup, path)
-                                           : dbm::verify::run_single_beam_path<conjugate, float>(setup, path))
-                               : (law == 0 ? dbm::verify::run_single_beam_path<published, double>(setup, path)
-                                           : dbm::verify::run_single_beam_path<conjugate, double>(setup, path));
+      const auto r = law == 0 ? run(published{}) : run(conjugate{});
       all_broke = all_broke && r.broke;
       if (law == 1) {
         // Constant mixity: the promise; a drifting one (random): between its ends.

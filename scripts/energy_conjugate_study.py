@@ -8,7 +8,7 @@ writes docs/energy-conjugate.md and docs/img/energy_conjugate_*.png.
 
 usage: scripts/energy_conjugate_study.py [--build DIR] [--out DIR] [--only PREFIX]
                                          [--threads N] [--report-only]
-       (Debian's python3-matplotlib)
+       (Debian's python3-matplotlib, python3-numpy)
 --only runs the cases whose name starts with PREFIX (e.g. tension_1700); the
 report covers every case found.  Prints each run's wall time and the total.
 """
@@ -20,12 +20,17 @@ import subprocess
 import sys
 import time
 
+import math
+
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(root, "scripts"))
+import benchlib  # noqa: E402
+import report_lattice_energetics as energetics  # noqa: E402
 LAWS = (("all", "published"), ("energy_conjugate", "energy-conjugate"))
 
 
@@ -61,8 +66,6 @@ def cases():
 
 def machine():
     """The CPU, its core count and vector width, as the runs saw it."""
-    sys.path.insert(0, os.path.join(root, "scripts"))
-    import benchlib  # noqa: E402
     model = next((ln.split(":", 1)[1].strip() for ln in open("/proc/cpuinfo") if ln.startswith("model name")), "?")
     return f"{model}, {os.cpu_count()} cores, {benchlib.vector_width()}"
 
@@ -99,14 +102,13 @@ def load(out_dir, name):
     s = json.load(open(path))
     rows = list(csv.DictReader(open(os.path.join(out_dir, name, "stress_strain.csv"))))
     stress = [float(r["stress_Pa"]) for r in rows]
-    disp = [float(r["displacement_m"]) for r in rows]
     peak = max(abs(x) for x in stress) if stress else 0
     s["_end_over_peak"] = abs(stress[-1]) / peak if peak > 0 else None
-    # The area up to half the peak on the way down (the tail left out), J/m^2.
-    k = max(range(len(stress)), key=lambda i: abs(stress[i])) if stress else 0
-    stop = next((i for i in range(k, len(stress)) if abs(stress[i]) < 0.5 * peak), None)
-    s["_Gf_half"] = None if stop is None else sum(
-        0.5 * (stress[i] + stress[i - 1]) * (disp[i] - disp[i - 1]) for i in range(1, stop + 1))
+    # Tension: the area up to half the peak on the way down (the tail left out),
+    # as docs/lattice.md's energetics table counts it.
+    if "Gf_J_m2" in s:
+        half = energetics.row(os.path.join(out_dir, name))["Gf_half"]
+        s["_Gf_half"] = None if math.isnan(half) else half
     return s
 
 

@@ -17,6 +17,22 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+def ratio(sel):
+    """Dissipated over promised, per row."""
+    return [float(r["W_dissipated"]) / float(r["promise"]) for r in sel]
+
+
+def finish(ax, xlabel, title, **legend):
+    """The two panels' common frame: log ratio axis, the promise at 1."""
+    ax.set_yscale("log")
+    ax.axhline(1.0, color="0.4", lw=0.8)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("dissipated / promised")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(**legend)
+
+
 def main():
     src = sys.argv[1]
     dst = sys.argv[2] if len(sys.argv) > 2 else src.rsplit(".", 1)[0] + ".png"
@@ -27,29 +43,16 @@ def main():
         for law, style in (("published", "o-"), ("energy_conjugate", "s--")):
             sel = [r for r in rows if r["family"] == fam and r["law"] == law]
             xs = [math.degrees(float(r["phi"])) for r in sel]
-            ys = [float(r["W_dissipated"]) / float(r["promise"]) for r in sel]
-            ax.plot(xs, ys, style, color=c, ms=4, mfc="none",
+            ax.plot(xs, ratio(sel), style, color=c, ms=4, mfc="none",
                     label=f"{fam}, {'published law' if law == 'published' else 'energy-conjugate'}")
-    ax.set_yscale("log")
-    ax.axhline(1.0, color="0.4", lw=0.8)
-    ax.set_xlabel(r"direction of the path $\varphi$ (deg): 0 tension, 90 the pure mode")
-    ax.set_ylabel("dissipated / promised")
-    ax.set_title("One beam to rupture along proportional paths")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7, loc="upper left")
+    finish(ax, r"direction of the path $\varphi$ (deg): 0 tension, 90 the pure mode",
+           "One beam to rupture along proportional paths", fontsize=7, loc="upper left")
     for law, style, name in (("published", "o", "published law"), ("energy_conjugate", "s", "energy-conjugate")):
         sel = [r for r in rows if r["family"] == "random" and r["law"] == law]
-        xs = [float(r["beta_onset"]) for r in sel]
-        ys = [float(r["W_dissipated"]) / float(r["promise"]) for r in sel]
-        ax2.plot(xs, ys, style, ms=5, mfc="none", label=name)
+        ax2.plot([float(r["beta_onset"]) for r in sel], ratio(sel), style, ms=5, mfc="none", label=name)
     ax2.set_xscale("log")
-    ax2.set_yscale("log")
-    ax2.axhline(1.0, color="0.4", lw=0.8)
-    ax2.set_xlabel(r"mixity at onset $\beta = b / a$ (each law's own openings)")
-    ax2.set_ylabel("dissipated / promised")
-    ax2.set_title("Random directions of the seven rates")
-    ax2.grid(True, which="both", alpha=0.3)
-    ax2.legend(fontsize=8)
+    finish(ax2, r"mixity at onset $\beta = b / a$ (each law's own openings)", "Random directions of the seven rates",
+           fontsize=8)
     fig.tight_layout()
     fig.savefig(dst)
     print(f"wrote {dst}")

@@ -65,8 +65,8 @@ for fam in ("tension-torsion", "tension-bending", "tension-shear"):
                          f"| {float(r['W_dissipated']):.2f} | {float(r['W_dissipated']) / float(r['promise']):.4g}")
         paths_table.append(f"| {fam} | {math.degrees(float(p_['phi'])):.0f} | {cells[0]} | {cells[1]} |")
 paths_table = chr(10).join(paths_table)
-pub_ratio = lambda fam: float(path_row(fam, "published", 90)["W_dissipated"]) / float(path_row(fam, "published", 90)["promise"])  # noqa: E731
-pub_torsion, pub_bending, pub_shear = (pub_ratio(f) for f in ("tension-torsion", "tension-bending", "tension-shear"))
+pure = [path_row(f, "published", 90) for f in ("tension-torsion", "tension-bending", "tension-shear")]
+pub_torsion, pub_bending, pub_shear = (float(r["W_dissipated"]) / float(r["promise"]) for r in pure)
 rand = lambda law: [float(r["W_dissipated"]) / float(r["promise"]) for r in paths if r["family"] == "random" and r["law"] == law]  # noqa: E731
 random_pub = (min(rand("published")), max(rand("published")))
 random_conj = max(abs(x - 1) for x in rand("energy_conjugate"))

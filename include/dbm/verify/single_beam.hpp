@@ -213,11 +213,16 @@ path_result run_single_beam_path(const single_beam_setup& s, const beam_path& pa
   const damaging_beam<T> fresh = make_damaging_beam(
       0, 1, e1, e2, T(s.E0), T(s.nu), T(s.radius), T(area),
       make_damage_parameters(T(s.G_f_I), T(s.eps_e_I), T(s.alpha)));
-  // One update of a fresh beam at p: damaged? broken?
-  auto probe = [&](double p, bool want_broken) {
-    damaging_beam<T> b = fresh;
+  // One update of a fresh beam b at p (the law without history).
+  auto fresh_at = [&](double p, damaging_beam<T>& b) {
+    b = fresh;
     detail::path_states<T>(s, path, p, e1, e2);
-    update_beam<Model>(b, e1, e2);
+    return update_beam<Model>(b, e1, e2);
+  };
+  // Damaged? broken?
+  auto probe = [&](double p, bool want_broken) {
+    damaging_beam<T> b;
+    fresh_at(p, b);
     return want_broken ? b.damage.broken : b.damage.one_minus_D < T(1);
   };
   auto bisect = [&](bool want_broken) {
@@ -235,9 +240,8 @@ path_result run_single_beam_path(const single_beam_setup& s, const beam_path& pa
   out.p_break = bisect(true);
   // The law's mixity and promise at a p on a fresh beam.
   auto law_at = [&](double p, double& beta, double& Gf, double& promise) {
-    damaging_beam<T> b = fresh;
-    detail::path_states<T>(s, path, p, e1, e2);
-    const auto r = update_beam<Model>(b, e1, e2);
+    damaging_beam<T> b;
+    const auto r = fresh_at(p, b);
     const double a = double(r.openings.opening_I), bb = double(r.openings.opening_II);
     beta = a > 0 ? bb / a : std::numeric_limits<double>::infinity();
     Gf = double(r.mixed.fracture_energy);
