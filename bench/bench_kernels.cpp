@@ -226,7 +226,8 @@ using M = dbm::model<E, R>;
 }  // namespace
 
 // Every effect combination (default curvilinear rule), float and double, and
-// the full model with the energy-conjugate law (docs/model.md section 4.1).
+// the full model with the energy-conjugate law (docs/model.md section 4.1) and
+// with friction (section 7.1; mu 0 on these beams: the same work, branch-free).
 #define DBM_BENCH_MODEL(T, E)                                                        \
   BENCHMARK_TEMPLATE(BM_update_beam, T, M<E>)->Name("BM_update_beam<" #T ", " #E ">"); \
   BENCHMARK_TEMPLATE(BM_update_beams, T, M<E>)->Name("BM_update_beams<" #T ", " #E ">");
@@ -240,7 +241,8 @@ using M = dbm::model<E, R>;
   DBM_BENCH_MODEL(T, fx::damage | fx::mode_II | fx::closure)                            \
   DBM_BENCH_MODEL(T, fx::damage | fx::torsion | fx::closure)                            \
   DBM_BENCH_MODEL(T, fx::all)                                                           \
-  DBM_BENCH_MODEL(T, fx::all | fx::energy_conjugate)
+  DBM_BENCH_MODEL(T, fx::all | fx::energy_conjugate)                                    \
+  DBM_BENCH_MODEL(T, fx::all | fx::friction)
 DBM_BENCH_ALL_EFFECTS(float)
 DBM_BENCH_ALL_EFFECTS(double)
 

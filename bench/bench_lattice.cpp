@@ -1,6 +1,6 @@
 // One integrator step of the paper's cylinder (5700 and 22000 elements) and its
 // phases: the beam loop, the gather, the element update; 1 and 2 threads;
-// the full DBM model, its energy-conjugate variant and elastic beams; and,
+// the full DBM model, its energy-conjugate variant, with friction, and elastic beams; and,
 // beside the elastic beam loop, a plain hand-written elastic loop over the
 // same arrays (what the effects switched off must not cost more than).  Counters: ns_per_beam and
 // ns_per_element, real time per step divided by the beam or element count.
@@ -41,6 +41,7 @@ std::unique_ptr<lt::integrator<T, Model>> tension(int elements) {
   const lt::specimen& s = cylinder(elements);
   lt::material m{100.3e9, 0.3, dbm::make_damage_parameters(50.0, 8e-5, 8.0)};
   m.snap_back = lt::snap_back_policy::raise_energy;
+  if constexpr (Model::friction) m.friction = 0.6;
   auto lat = std::make_unique<lt::integrator<T, Model>>(s, m, 0.1);
   std::vector<int> bottom, top;
   for (int i = 0; i < s.element_count(); ++i) {
@@ -152,6 +153,8 @@ using full = dbm::model<>;
 using elastic = dbm::model<fx::none>;
 /// The energy-conjugate law (docs/model.md section 4.1): no curvilinear excess.
 using conjugate = dbm::model<fx::all | fx::energy_conjugate>;
+/// Coulomb friction on the closed faces (docs/model.md section 7.1), mu 0.6.
+using friction = dbm::model<fx::all | fx::friction>;
 
 // update_beams over the lattice's arrays in each loop shape (beam_arrays.hpp),
 // 1 thread: the fused loop against the staged one, in one binary.
@@ -197,6 +200,8 @@ DBM_BENCH_PHASE(double, full, gather)
 DBM_BENCH_PHASE(double, full, elements)
 DBM_BENCH_PHASE(double, conjugate, step)
 DBM_BENCH_PHASE(double, conjugate, beams)
+DBM_BENCH_PHASE(double, friction, step)
+DBM_BENCH_PHASE(double, friction, beams)
 DBM_BENCH_PHASE(double, elastic, step)
 DBM_BENCH_PHASE(double, elastic, beams)
 DBM_BENCH_PHASE(float, full, step)

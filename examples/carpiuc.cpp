@@ -112,6 +112,7 @@ int run(const ex::common_options& opt, ex::carpiuc_options o, const ex::loading_
                                          {"time_s", r.initiation_time},
                                          {"distance_to_weak_corner_m", r.initiation_distance}});
   sum.set("stages", stages).set("run_wall_s", r.wall_s);
+  if (o.friction > 0) sum.set("friction_mu", o.friction).set("friction_J", r.friction_J);
   const bool balanced = ex::report_energy_balance(r.max_energy_error);
   if (balanced) std::printf("energy balance holds: largest error %.3g of the supplied work\n", r.max_energy_error);
   sum.set("max_energy_error", r.max_energy_error).set("energy_balance_holds", balanced);
@@ -156,9 +157,11 @@ int main(int argc, char** argv) {
   app.add_flag("--no-closure", no_closure, "without the unilateral effect (paper 3.3; = --effects no_closure)");
   std::string effects = "all";
   ex::add_effects_option(app, effects);
+  ex::add_friction_option(app, o.friction);
   CLI11_PARSE(app, argc, argv);
   if (no_closure) effects = "no_closure";
   try {
+    effects = ex::effects_with_friction(effects, o.friction);
     o.notch = ex::parse_notch_kind(notch);
     o.seed = opt.seed;
     o.elements = opt.elements > 0 ? opt.elements : (opt.quick ? 1500 : 7800);

@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   ex::add_lattice_options(app, lattice);
   std::string effects = "all";
   ex::add_effects_option(app, effects);
+  ex::add_friction_option(app, o.friction);
   CLI11_PARSE(app, argc, argv);
   ex::apply_lattice_calibration(app, lattice, o);
   if (opt.quick && app.count("--speed") == 0) o.speed = 0.25;
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
   o.seed = opt.seed;
   o.program = ex::loading_program::compression;
   try {
+    effects = ex::effects_with_friction(effects, o.friction);
     ex::set_checkpoint_path(o, opt);
     o.ends = ex::parse_end_condition(ends);
     ex::summary sum;

@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"double", "float"}));
   std::string effects = "all";
   dbm::examples::add_effects_option(app, effects);
+  dbm::examples::add_friction_option(app, o.friction);
   app.add_option("--protected-ends", o.protected_ends,
                  "non-damageable end layers: F_D = 0 in the end groups' depth, a smoothstep to 1 over this "
                  "length beyond (m; 0: off)")
@@ -100,6 +101,7 @@ int main(int argc, char** argv) {
   try {
     namespace fx = dbm::effect;
     namespace cv = dbm::curvilinear;
+    effects = dbm::examples::effects_with_friction(effects, o.friction);
     if (o.protected_ends > 0) {
       if (effects != "all" || o.damping > 0 || rule != "second_order" || precision != "double")
         throw dbm::parameter_error("protected_ends", o.protected_ends,

@@ -6,12 +6,18 @@
 // compressive reloading recovers the initial stiffness; without it, it keeps
 // the damaged stiffness of the unloading.
 //
-//   tension_compression [--closure on|off|both] [--unload-at F] [--compress-to F]
-//                       [cylinder options] [common options]
+// With --friction MU > 0 a third case runs the closure with Coulomb friction
+// on the closed faces (effect::friction, docs/model.md section 7.1): what the
+// paper's model cannot give, a residual strain at zero stress.
 //
-// Writes DIR/<closure|no_closure>/stress_strain.csv, damage snapshots, and
-// DIR/summary.json with, per case, the three stiffnesses (initial loading,
-// unloading, compressive reloading; least-squares slopes, Pa) and their ratios.
+//   tension_compression [--closure on|off|both] [--friction MU] [--unload-at F]
+//                       [--compress-to F] [cylinder options] [common options]
+//
+// Writes DIR/<closure|no_closure|friction>/stress_strain.csv, damage snapshots,
+// and DIR/summary.json with, per case, the three stiffnesses (initial loading,
+// unloading, compressive reloading; least-squares slopes, Pa), their ratios,
+// the residual strain where the unloading reaches zero stress, and the energy
+// friction dissipated.
 // Exit status 0 when every case reached its compressive target or -max_strain, 2 otherwise.
 #include "common/cylinder_cli.hpp"
 
@@ -28,6 +34,7 @@ nlohmann::json run_case(const ex::common_options& opt, const ex::cylinder_test_o
   ex::file_observer files(dir, opt.vtk_every);
   const auto r = ex::run_cylinder_test<Model>(o, s, files);
   files.flush();
+  const double friction_J = r.curve.empty() ? 0.0 : r.curve.back().energy.friction;
   ex::summary sum;
   sum.set_options(opt);
   ex::set_cylinder_summary(sum, o, r);
@@ -35,10 +42,10 @@ nlohmann::json run_case(const ex::common_options& opt, const ex::cylinder_test_o
   all_completed = all_completed && r.completed;
   const double E0 = r.E_initial.slope;
   std::printf("%-10s peak %.4g Pa; reversal at strain %.4g (stress %.4g Pa); E initial %.4g, unloading %.4g, "
-              "compression %.4g GPa (%.3f x initial); %s, %.1f s\n",
+              "compression %.4g GPa (%.3f x initial); zero stress at strain %.4g; friction %.4g J; %s, %.1f s\n",
               name.c_str(), r.peak_stress, r.reversal_strain, r.reversal_stress, E0 / 1e9,
               r.E_unloading.slope / 1e9, r.E_compression.slope / 1e9, E0 > 0 ? r.E_compression.slope / E0 : 0.0,
-              r.completed ? "compressive leg done" : "NOT done", r.wall_s);
+              r.residual_strain, friction_J, r.completed ? "compressive leg done" : "NOT done", r.wall_s);
   return {{"peak_stress_Pa", r.peak_stress},
           {"Gf_J_m2", r.Gf},
           {"reversal_strain", r.reversal_strain},
@@ -49,6 +56,11 @@ nlohmann::json run_case(const ex::common_options& opt, const ex::cylinder_test_o
           {"E_compression_Pa", r.E_compression.slope},
           {"unloading_over_initial", E0 > 0 ? r.E_unloading.slope / E0 : 0.0},
           {"compression_over_initial", E0 > 0 ? r.E_compression.slope / E0 : 0.0},
+          {"residual_strain", std::isnan(r.residual_strain) ? nlohmann::json(nullptr) : nlohmann::json(r.residual_strain)},
+          {"friction_mu", o.friction},
+          {"friction_J", friction_J},
+          {"max_energy_error", r.max_energy_error},
+          {"energy_balance_holds", r.balance_holds()},
           {"fit_points", {r.E_initial.points, r.E_unloading.points, r.E_compression.points}},
           {"completed", r.completed},
           {"steps", r.steps},
@@ -71,6 +83,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--compress-to", o.compress_to, "end at this compressive stress, in tensile peaks")
       ->capture_default_str();
+  double friction = 0;
+  ex::add_friction_option(app, friction);
   CLI11_PARSE(app, argc, argv);
   if (opt.quick && app.count("--speed") == 0) o.speed = 0.05;
   // Without closure the compressive leg runs to -max_strain: shorter in a quick run.
@@ -88,9 +102,16 @@ int main(int argc, char** argv) {
     nlohmann::json cases = nlohmann::json::object();
     if (closure != "off") cases["closure"] = run_case<ex::with_closure>(opt, o, s, "closure", completed);
     if (closure != "on") cases["no_closure"] = run_case<ex::without_closure>(opt, o, s, "no_closure", completed);
+    if (friction > 0) {
+      ex::cylinder_test_options of = o;
+      of.friction = friction;
+      cases["friction"] = run_case<dbm::model<dbm::effect::all | dbm::effect::friction>>(opt, of, s, "friction",
+                                                                                         completed);
+    }
     sum.set("elements", s.element_count()).set("beams", s.beam_count()).set("steps", nullptr).set("dt", nullptr);
     sum.set("speed_m_s", o.speed).set("alpha", o.alpha).set("unload_fraction", o.unload_fraction);
     sum.set("compress_to", o.compress_to).set("cases", cases).set("completed", completed);
+    if (friction > 0) sum.set("friction_mu", friction);
     std::printf("wrote %s\n", sum.write(opt.out).c_str());
     return completed ? 0 : 2;
   } catch (const std::exception& e) {

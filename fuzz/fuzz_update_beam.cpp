@@ -170,7 +170,7 @@ void history(dbm_fuzz::input& in, const pair<T>& rest, dbm::damaging_beam<T>& be
     draw_states(in, rest, beam.modes.delta_e_I / rest.L0, e1, e2);
     const bool repeat = in.flag();
     const dbm::damage_state<T> before = beam.damage;
-    const T W_I = beam.dissipated_I, W_II = beam.dissipated_II;
+    const T W_I = beam.dissipated_I, W_II = beam.dissipated_II, W_f = beam.dissipated_friction;
     dbm_fuzz::note("1 - D before", before.one_minus_D);
     dbm_fuzz::note("broken before", before.broken);
 
@@ -196,6 +196,13 @@ void history(dbm_fuzz::input& in, const pair<T>& rest, dbm::damaging_beam<T>& be
                          beam.dissipated_I >= T(0) && beam.dissipated_II >= T(0),
                      {"dissipated_I", beam.dissipated_I}, {"before", W_I},
                      {"dissipated_II", beam.dissipated_II}, {"before", W_II});
+    // Friction: its dissipation finite, >= 0 and never decreasing; the slip finite.
+    DBM_FUZZ_REQUIRE(finite(beam.dissipated_friction) && beam.dissipated_friction >= W_f &&
+                         finite(beam.slip_y) && finite(beam.slip_z),
+                     {"dissipated_friction", beam.dissipated_friction}, {"before", W_f},
+                     {"slip_y", beam.slip_y}, {"slip_z", beam.slip_z});
+    if constexpr (!Model::friction)
+      DBM_FUZZ_REQUIRE(beam.dissipated_friction == T(0), {"dissipated_friction", beam.dissipated_friction});
 
     // A broken beam transmits no moment, and no force unless closed (compressed);
     // with the default closure, one broken while closed (onset damage < 1)
@@ -205,7 +212,8 @@ void history(dbm_fuzz::input& in, const pair<T>& rest, dbm::damaging_beam<T>& be
     // Closed: L < L0 to the rounding of the chord (the kernel forms it from the
     // positions in its own order, so at L = L0 it may see one ulp of closure).
     const bool closed = L < rest.L0 * T(1 + 4 * dbm_fuzz::eps<T>());
-    const bool restoring = Model::onset_closure && closed && beam.onset.D < T(1);
+    // (Friction on a closed face acts at lever arms L0 / 2: moments too.)
+    const bool restoring = Model::onset_closure && closed && (beam.onset.D < T(1) || Model::friction);
     if (Model::damage && before.broken) {
       if (!restoring)
         DBM_FUZZ_REQUIRE(l.moment_1.isZero(0) && l.moment_2.isZero(0), {"|moment_1|", l.moment_1.norm()},
@@ -273,7 +281,7 @@ void history(dbm_fuzz::input& in, const pair<T>& rest, dbm::damaging_beam<T>& be
 
 template <class T>
 void run(dbm_fuzz::input& in) {
-  const unsigned model_choice = in.choice(7);
+  const unsigned model_choice = in.choice(8);
   dbm_fuzz::note("model", model_choice);
   const double L0 = in.log_uniform(1e-6, 1e3);
   const dbm_fuzz::material<T> mat = dbm_fuzz::draw_material<T>(in, L0);
@@ -319,6 +327,11 @@ void run(dbm_fuzz::input& in) {
     case 3: history<T, dbm::model<fx::damage | fx::closure>>(in, rest, beam); break;
     case 4: history<T, dbm::model<fx::all & ~fx::closure>>(in, rest, beam); break;
     case 5: history<T, dbm::model<fx::all | fx::energy_conjugate>>(in, rest, beam); break;
+    case 6:
+      dbm::set_friction_coefficient(beam, in.flag() ? 0.0 : in.log_uniform(1e-3, 10.0));
+      dbm_fuzz::note("mu", double(beam.friction_coefficient));
+      history<T, dbm::model<fx::all | fx::friction>>(in, rest, beam);
+      break;
     default:
       history<T, dbm::model<fx::all, dbm::curvilinear::gauss_legendre<5>>>(in, rest, beam);
       break;

@@ -70,12 +70,14 @@ def machine():
     return f"{model}, {os.cpu_count()} cores, {benchlib.vector_width()}"
 
 
-def run(build, out_dir, only, threads):
+def run(build, out_dir, only, threads, case_list=None):
+    """Runs the cases (this study's, or case_list: (name, program, arguments))
+    whose summary.json is missing."""
     os.makedirs(out_dir, exist_ok=True)
     with open(os.path.join(out_dir, "machine.txt"), "a") as f:
         f.write(f"{time.strftime('%Y-%m-%d %H:%M')}: {machine()}\n")
     total = 0.0
-    for name, program, args in cases():
+    for name, program, args in case_list if case_list is not None else cases():
         if only and not name.startswith(only):
             continue
         d = os.path.join(out_dir, name)

@@ -54,6 +54,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_
     "all | dbm::effect::printed_closure | dbm::effect::smooth_closure|double|dbm::fused_loop|1"
     "all | dbm::effect::energy_conjugate|double|dbm::fused_loop|1"
     "all | dbm::effect::energy_conjugate|float|dbm::staged_loop<128>|3"
+    "all | dbm::effect::friction|double|dbm::fused_loop|1"
+    "all | dbm::effect::friction|float|dbm::staged_loop<128>|3"
     "none|double|dbm::staged_loop<128>|2" "all|double|dbm::staged_loop<128>|3"
     "all|float|dbm::staged_loop<128>|3")
   set(index 0)

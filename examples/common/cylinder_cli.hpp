@@ -166,6 +166,13 @@ inline void set_cylinder_summary(summary& sum, const cylinder_test_options& o, c
   sum.set("Gf_J_m2", r.Gf).set("completed", r.completed).set("max_energy_error", r.max_energy_error);
   sum.set("energy_balance_holds", report_energy_balance(r.max_energy_error));
   sum.set("run_wall_s", r.wall_s);
+  if (o.friction > 0) {
+    sum.set("friction_mu", o.friction)
+        .set("friction_J", r.curve.empty() ? 0.0 : r.curve.back().energy.friction);
+    if (o.program == loading_program::tension_unload_compression)
+      sum.set("residual_strain", std::isnan(r.residual_strain) ? nlohmann::json(nullptr)
+                                                                : nlohmann::json(r.residual_strain));
+  }
   if (r.restart_step >= 0)
     sum.set("restart", nlohmann::json{{"checkpoint", o.restart_path}, {"step", r.restart_step}});
   if (!r.curve.empty()) {

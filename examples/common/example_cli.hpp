@@ -294,7 +294,27 @@ auto with_effects(const std::string& effects, F&& f) -> decltype(f(dbm::model<db
   if (effects == "mode_I") return f(dbm::model<fx::damage | fx::closure | Extra>{});
   if (effects == "printed_closure") return f(dbm::model<fx::all | fx::printed_closure | Extra>{});
   if (effects == "energy_conjugate") return f(dbm::model<fx::all | fx::energy_conjugate | Extra>{});
+  if (effects == "friction") return f(dbm::model<fx::all | fx::friction | Extra>{});
   throw std::invalid_argument("--effects: unknown choice '" + effects + "'");
+}
+
+/// --friction MU: Coulomb friction on the closed faces (effect::friction,
+/// docs/model.md section 7.1); 0 (default): none, the paper's model.
+inline void add_friction_option(CLI::App& app, double& mu) {
+  app.add_option("--friction", mu,
+                 "Coulomb coefficient mu of the closed faces (0: none, the paper's model; > 0: the model with "
+                 "effect::friction, docs/model.md section 7.1; with --effects all only)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+}
+
+/// The with_effects choice for --effects E and --friction MU: E itself without
+/// friction, "friction" (all + effect::friction) with it; friction on another
+/// variant is refused (each combination is one more compiled model).
+inline std::string effects_with_friction(const std::string& effects, double mu) {
+  if (!(mu > 0)) return effects;
+  if (effects != "all")
+    throw std::invalid_argument("--friction: with --effects all only (given --effects " + effects + ")");
+  return "friction";
 }
 
 }  // namespace examples

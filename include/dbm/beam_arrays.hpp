@@ -108,7 +108,8 @@ struct beam_arrays {
 
   /// Bytes per beam of these arrays (memory; a step without
   /// effect::damage_factor does not touch damage_factor, one T of them, nor
-  /// without the default closure its onset state).
+  /// without the default closure its onset state, nor without effect::friction
+  /// its two constants and three state values).
   static constexpr std::size_t bytes_per_beam() {
     return 2 * sizeof(int) + (beam_constants<T>::count + beam_state<T>::count) * sizeof(T);
   }
@@ -163,6 +164,7 @@ struct kinematics_block {
   DBM_DETAIL_KINEMATICS_FIELDS(DBM_DETAIL_DECLARE)
 #undef DBM_DETAIL_DECLARE
   T s_N[B], s_t[B], N_add[B], w_c[B];
+  T F_t_y[B], F_t_z[B];  // effect::friction only
   DBM_INLINE void store(std::size_t i, const beam_kinematics<T>& k) {
 #define DBM_DETAIL_STORE(name, member) name[i] = k.member;
     DBM_DETAIL_KINEMATICS_FIELDS(DBM_DETAIL_STORE)
@@ -283,6 +285,9 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
       if constexpr (Model::onset_closure) {
         DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
       }
+      if constexpr (Model::friction) {
+        DBM_BEAM_FRICTION_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
+      }
       DBM_DETAIL_STORE_LOADS(k, r);
     }
   } else {
@@ -312,6 +317,10 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
             DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
           }
           blk.s_N[i] = g.s_N, blk.s_t[i] = g.s_t, blk.N_add[i] = g.N_add, blk.w_c[i] = g.w_c;
+          if constexpr (Model::friction) {
+            DBM_BEAM_FRICTION_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
+            blk.F_t_y[i] = g.F_t_y, blk.F_t_z[i] = g.F_t_z;
+          }
         }
       }
       DBM_DETAIL_INDEPENDENT
@@ -320,6 +329,7 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
         DBM_DETAIL_LOAD_CONSTANTS(k);
         load_factors<T> g;
         if constexpr (Model::damage) g = load_factors<T>{blk.s_N[i], blk.s_t[i], blk.N_add[i], blk.w_c[i]};
+        if constexpr (Model::friction) g.F_t_y = blk.F_t_y[i], g.F_t_z = blk.F_t_z[i];
         beam_state<T> s;  // the onset state, read by the default closure only
         DBM_BEAM_STATE_FIELDS(DBM_DETAIL_LOAD_STATE)
         beam_step_result<T> r;

@@ -28,6 +28,7 @@
 #include <dbm/damage_law.hpp>
 #include <dbm/detail/branch_free_math.hpp>
 #include <dbm/error.hpp>
+#include <dbm/friction.hpp>
 #include <dbm/mixed_mode.hpp>
 #include <dbm/pseudo_modes.hpp>
 
@@ -73,8 +74,13 @@ inline constexpr unsigned printed_closure = 1u << 9;
 /// 1/4 of it in torsion, tens of times it in bending).  No curvilinear excess
 /// is formed (the curvilinear rule is unused).  Not part of `all`.
 inline constexpr unsigned energy_conjugate = 1u << 10;
+/// Coulomb friction on the closed part of the face (friction.hpp, docs/model.md
+/// section 7.1): a tangential elastic-slip spring capped at mu N_c, with the
+/// default closure's onset damage; its dissipation booked apart.  Needs the
+/// default closure.  Not part of `all` (the paper's model has no friction).
+inline constexpr unsigned friction = 1u << 11;
 inline constexpr unsigned known = all | damping | planar | damage_factor | smooth_closure |
-                                  host_contact | printed_closure | energy_conjugate;
+                                  host_contact | printed_closure | energy_conjugate | friction;
 }  // namespace effect
 
 /// Compile-time model: which effects, and which curvilinear rule.  Mode II*,
@@ -88,6 +94,11 @@ struct model {
   static_assert((Effects & effect::smooth_closure) == 0 || (Effects & effect::printed_closure) != 0,
                 "dbm::model: effect::smooth_closure modifies effect::printed_closure only (the "
                 "default closure has its closing ramp already)");
+  static_assert((Effects & effect::friction) == 0 ||
+                    ((Effects & effect::damage) != 0 && (Effects & effect::closure) != 0 &&
+                     (Effects & effect::printed_closure) == 0),
+                "dbm::model: effect::friction acts on the default closure's contact (it needs "
+                "effect::damage and effect::closure, not effect::printed_closure)");
   static constexpr unsigned effects = Effects;
   static constexpr bool damage = (Effects & effect::damage) != 0;
   static constexpr bool mode_II = damage && (Effects & effect::mode_II) != 0;
@@ -100,6 +111,7 @@ struct model {
   static constexpr bool smooth_closure = printed_closure && (Effects & effect::smooth_closure) != 0;
   static constexpr bool host_contact = closure && (Effects & effect::host_contact) != 0;
   static constexpr bool energy_conjugate = damage && (Effects & effect::energy_conjugate) != 0;
+  static constexpr bool friction = onset_closure && (Effects & effect::friction) != 0;
   /// Closing depth of the transverse restore, in units of delta_e,I (0: the switch).
   static constexpr double closure_depth = onset_closure || smooth_closure ? closure_depth_factor : 0.0;
   static constexpr bool damping = (Effects & effect::damping) != 0;
@@ -123,7 +135,22 @@ struct damaging_beam {
   /// The default closure's damage and rotations at contact onset
   /// (closure.hpp), read and written only with it.
   closure_onset<T> onset{};
+  /// Coulomb coefficient mu of the face (effect::friction only; 0: none).
+  /// Set it with set_friction_coefficient(), which checks it.
+  T friction_coefficient{0};
+  /// effect::friction's state: the slip of the face (m, beam frame; friction.hpp)
+  /// and the energy its sliding dissipated so far (energy unit).
+  T slip_y{0}, slip_z{0};
+  T dissipated_friction{0};
 };
+
+/// Sets the beam's Coulomb friction coefficient mu (effect::friction), checked:
+/// finite and >= 0 (parameter_error).
+template <class T>
+void set_friction_coefficient(damaging_beam<T>& b, double mu) {
+  require_friction_coefficient(mu);
+  b.friction_coefficient = T(mu);
+}
 
 // ---- the one field list ------------------------------------------------------------
 // What the kernel reads per beam (constants) and reads and writes (state), one
@@ -141,6 +168,10 @@ struct damaging_beam {
 //   dissipated_I, dissipated_II   the damage state
 //   onset_D, onset_theta_*  the default closure's state at contact onset
 //                     (closure_onset), stored only by a model with it
+//   K_friction        G0 A_voronoi / L0, k_t of friction.hpp (read with effect::friction)
+//   friction_coefficient  mu (read with effect::friction)
+//   slip_y, slip_z, dissipated_friction  effect::friction's state, stored
+//                     only by a model with it
 #define DBM_BEAM_CONSTANT_FIELDS(X)                                                        \
   X(r1w) X(r1x) X(r1y) X(r1z) X(r2w) X(r2x) X(r2y) X(r2z)                                  \
   X(L0)                                                                                    \
@@ -148,11 +179,14 @@ struct damaging_beam {
   X(K_I) X(K_shear) X(K_bending) X(K_torsion) X(delta_e_I) X(delta_e_II) X(G_f_I) X(G_f_II) \
   X(radius)                                                                                \
   X(K_closure)                                                                             \
-  X(damage_factor)
+  X(damage_factor)                                                                         \
+  X(K_friction) X(friction_coefficient)
 #define DBM_BEAM_DAMAGE_STATE_FIELDS(X) X(one_minus_D) X(broken) X(dissipated_I) X(dissipated_II)
 #define DBM_BEAM_ONSET_STATE_FIELDS(X) \
   X(onset_D) X(onset_theta_y1) X(onset_theta_z1) X(onset_theta_y2) X(onset_theta_z2) X(onset_theta_t)
-#define DBM_BEAM_STATE_FIELDS(X) DBM_BEAM_DAMAGE_STATE_FIELDS(X) DBM_BEAM_ONSET_STATE_FIELDS(X)
+#define DBM_BEAM_FRICTION_STATE_FIELDS(X) X(slip_y) X(slip_z) X(dissipated_friction)
+#define DBM_BEAM_STATE_FIELDS(X) \
+  DBM_BEAM_DAMAGE_STATE_FIELDS(X) DBM_BEAM_ONSET_STATE_FIELDS(X) DBM_BEAM_FRICTION_STATE_FIELDS(X)
 
 #define DBM_DETAIL_DECLARE_FIELD(name) T name;
 #define DBM_DETAIL_COUNT_FIELD(name) +1
@@ -172,6 +206,8 @@ struct beam_state {
   static constexpr std::size_t count = 0 DBM_BEAM_STATE_FIELDS(DBM_DETAIL_COUNT_FIELD);
   /// Of which the default closure's onset state.
   static constexpr std::size_t onset_count = 0 DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_COUNT_FIELD);
+  /// Of which effect::friction's.
+  static constexpr std::size_t friction_count = 0 DBM_BEAM_FRICTION_STATE_FIELDS(DBM_DETAIL_COUNT_FIELD);
 };
 
 /// f(name, field) for every field of a beam_constants or beam_state, in the
@@ -215,6 +251,8 @@ beam_constants<T> kernel_constants(const damaging_beam<T>& b) {
   c.radius = m.radius;
   c.K_closure = closure_stiffness(T(1), p.E0, b.A_voronoi, p.L0);
   c.damage_factor = b.damage_factor;
+  c.K_friction = friction_stiffness(p.shear_modulus(), b.A_voronoi, p.L0);
+  c.friction_coefficient = b.friction_coefficient;
   return c;
 }
 
@@ -231,7 +269,7 @@ void require_representable(const beam_constants<T>& c) {
   for_each_field(c, [&](const char* name, const T& v) {
     const std::string n(name);
     const bool frame = n.size() == 3 && n[0] == 'r' && (n[1] == '1' || n[1] == '2');
-    require_representable(n, v, !frame && n != "damage_factor");
+    require_representable(n, v, !frame && n != "damage_factor" && n != "friction_coefficient");
   });
   const T coupling = T(3) * c.EI2_L0 / c.L0, shear = T(2) * coupling / c.L0;
   require_representable("6 E0 I / L0^2", coupling);
@@ -276,7 +314,7 @@ beam_state<T> kernel_state(const damaging_beam<T>& b) {
   const closure_onset<T>& o = b.onset;
   return beam_state<T>{b.damage.one_minus_D, b.damage.broken ? T(1) : T(0), b.dissipated_I,
                        b.dissipated_II, o.D, o.theta_y1, o.theta_z1, o.theta_y2, o.theta_z2,
-                       o.theta_t};
+                       o.theta_t, b.slip_y, b.slip_z, b.dissipated_friction};
 }
 
 /// Writes a kernel state back into a beam.
@@ -288,6 +326,8 @@ void set_kernel_state(damaging_beam<T>& b, const beam_state<T>& s) {
   b.dissipated_II = s.dissipated_II;
   b.onset = closure_onset<T>{s.onset_D, s.onset_theta_y1, s.onset_theta_z1,
                              s.onset_theta_y2, s.onset_theta_z2, s.onset_theta_t};
+  b.slip_y = s.slip_y, b.slip_z = s.slip_z;
+  b.dissipated_friction = s.dissipated_friction;
 }
 
 /// What one step of the kernel computed: the loads (force on element 1, on
@@ -346,6 +386,26 @@ DBM_INLINE onset_response<T> onset_response_of(const beam_constants<T>& c, const
   return onset_response<T>{undamaged_forces(st, d), T(e.bending + e.torsion)};
 }
 
+/// K_v = E0 A_voronoi / L0 of the default closure's face (K_closure = D_c K_v),
+/// 0 with effect::host_contact for a pair broken at onset (no face contact).
+template <class Model, class T>
+DBM_INLINE T face_stiffness_of(const beam_constants<T>& c, const beam_state<T>& s) {
+  return Model::host_contact ? select(s.onset_D < T(1), c.K_closure, T(0)) : c.K_closure;
+}
+
+/// The tangential displacement of the face (friction.hpp): the relative
+/// transverse displacement of the face midpoints, lever arm L0 / 2 from each
+/// element, beam frame: u_y = -L0 phi_z, u_z = L0 phi_y, phi = (theta_1 + theta_2) / 2.
+template <class T>
+struct face_displacement {
+  T y, z;
+};
+template <class T>
+DBM_INLINE face_displacement<T> face_displacement_of(const beam_constants<T>& c, const beam_kinematics<T>& k) {
+  const T h = T(0.5) * c.L0;
+  return face_displacement<T>{T(-h * (k.theta_z1 + k.theta_z2)), T(h * (k.theta_y1 + k.theta_y2))};
+}
+
 /// The closure stage for the model (zero without effect::closure): the
 /// printed law (closure_step) on the current 1 - D and broken flag, or the
 /// default one (closure_onset_step) on the onset state in s.  U_t: the
@@ -354,8 +414,7 @@ template <class Model, class T>
 DBM_INLINE closure_terms<T> closure_of(const beam_constants<T>& c, const beam_state<T>& s,
                                        const beam_kinematics<T>& k, const T& U_t) {
   if constexpr (Model::onset_closure) {
-    // effect::host_contact: no Voronoi-face contact for a pair broken at onset.
-    const T K0 = Model::host_contact ? select(s.onset_D < T(1), c.K_closure, T(0)) : c.K_closure;
+    const T K0 = face_stiffness_of<Model>(c, s);
     const T inv_dc = T(1) / (T(closure_depth_factor) * c.delta_e_I);
     return closure_onset_step(s.onset_D, K0, k.elongation, onset_response_of(c, s, k).energy, inv_dc);
   } else if constexpr (Model::closure) {
@@ -380,10 +439,12 @@ DBM_INLINE closure_terms<T> closure_of(const beam_constants<T>& c, const beam_st
 
 /// The factors the damage and closure stages put on the undamaged forces:
 /// N = s_N N0 + N_add, every other force and moment times s_t, plus (default
-/// closure) w_c times the undamaged transverse loads of theta - theta_c.
+/// closure) w_c times the undamaged transverse loads of theta - theta_c, plus
+/// (effect::friction) the face's friction force F_t (friction.hpp).
 template <class T>
 struct load_factors {
   T s_N{1}, s_t{1}, N_add{0}, w_c{0};
+  T F_t_y{0}, F_t_z{0};
 };
 
 namespace detail {
@@ -457,7 +518,8 @@ DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T
       // and open (a host may then skip it, as the LAMMPS coupling does for a
       // partner beyond its ghosts).
       const T te = r.undamaged_energy.total();
-      const bool open = (k.elongation >= T(0)) & (T(te - te) == T(0));
+      const bool finite = T(te - te) == T(0);
+      const bool open = (k.elongation >= T(0)) & finite;
       const bool follow = open & !broken;
       s.onset_D = select(open, T(T(1) - omd), s.onset_D);
       s.onset_theta_y1 = select(follow, k.theta_y1, s.onset_theta_y1);
@@ -468,6 +530,19 @@ DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T
       const closure_terms<T> cl = closure_of<Model>(c, s, k, transverse);
       out.N_add = cl.normal_force;
       out.w_c = cl.transverse_factor;
+      if constexpr (Model::friction) {
+        // The face's Coulomb contact: spring D_c k_t, cap mu N_c with
+        // N_c = D_c K_v <-u>; open (or non-finite: compressed is then false
+        // too), no force and the slip follows (friction.hpp).
+        const bool compressed = (k.elongation < T(0)) & finite;
+        const T N_c = select(compressed, T(-(s.onset_D * face_stiffness_of<Model>(c, s)) * k.elongation), T(0));
+        const face_displacement<T> u = face_displacement_of(c, k);
+        const friction_terms<T> fr = friction_step(T(s.onset_D * c.K_friction), T(c.friction_coefficient * N_c),
+                                                   compressed, finite, u.y, u.z, s.slip_y, s.slip_z);
+        s.slip_y = fr.slip_y, s.slip_z = fr.slip_z;
+        s.dissipated_friction += fr.dissipated;
+        out.F_t_y = fr.force_y, out.F_t_z = fr.force_z;
+      }
     } else if constexpr (Model::closure) {
       const closure_terms<T> cl = closure_of<Model>(c, s, k, transverse);
       out.N_add = cl.normal_force;
@@ -497,6 +572,15 @@ DBM_INLINE void loads_stage(const beam_constants<T>& c, const beam_state<T>& s, 
   } else {
     (void)s;
   }
+  if constexpr (Model::friction) {
+    // The face force F_t at lever arm L0 / 2 from each element: the gradient of
+    // the spring energy through u (face_displacement_of), as moments on each
+    // end and the shear pair that balances them.
+    const T h = T(0.5) * c.L0;
+    const T mz = h * g.F_t_y, my = h * g.F_t_z;
+    f.M_z1 -= mz, f.M_z2 -= mz, f.F_y -= T(2) * mz * k.inv_L;
+    f.M_y1 += my, f.M_y2 += my, f.F_z += T(2) * my * k.inv_L;
+  }
   world_loads(f, k, force_1, moment_1, moment_2);
 }
 
@@ -522,8 +606,8 @@ DBM_INLINE beam_step_result<T> beam_step(const beam_constants<T>& c, beam_state<
 /// (x, q) of its elements, consistent with the loads beam_step<Model> returns
 /// for that state: (1 - D) times the undamaged energy plus the closure's part
 /// when compressed (the Voronoi-face spring and the restored transverse share:
-/// the psi of closure.hpp for the default closure).  Without effect::damage:
-/// the undamaged energy.
+/// the psi of closure.hpp for the default closure), plus with effect::friction
+/// the face's spring energy.  Without effect::damage: the undamaged energy.
 template <class Model, class T>
 T beam_stored_energy(const beam_constants<T>& c, const beam_state<T>& s, const T* x1, const T* q1,
                      const T* x2, const T* q2) {
@@ -533,7 +617,12 @@ T beam_stored_energy(const beam_constants<T>& c, const beam_state<T>& s, const T
     return e.total();
   } else {
     const detail::closure_terms<T> cl = detail::closure_of<Model>(c, s, k, T(e.bending + e.torsion));
-    return s.one_minus_D * e.total() + cl.energy;
+    T stored = s.one_minus_D * e.total() + cl.energy;
+    if constexpr (Model::friction) {
+      const detail::face_displacement<T> u = detail::face_displacement_of(c, k);
+      stored += detail::friction_energy(T(s.onset_D * c.K_friction), u.y, u.z, s.slip_y, s.slip_z);
+    }
+    return stored;
   }
 }
 

@@ -8,7 +8,8 @@
 // moments again (eq 13; the shear forces that go with the bending moments are
 // restored with them, else the moments on the two elements would not balance).
 // A broken beam (D = 1) stays a frictionless contact pair: normal force only.
-// Friction is not part of the model.
+// Friction is not part of the paper's model; effect::friction adds it on the
+// default closure's contact (friction.hpp).
 //
 // Two laws (docs/model.md section 7):
 //  - the default, energy-consistent: the closure acts with the damage D_c and

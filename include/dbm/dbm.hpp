@@ -10,6 +10,7 @@
 #include <dbm/mixed_mode.hpp>
 #include <dbm/damage_law.hpp>
 #include <dbm/closure.hpp>
+#include <dbm/friction.hpp>
 #include <dbm/beam.hpp>
 #include <dbm/beam_kernel.hpp>
 #include <dbm/beam_update.hpp>

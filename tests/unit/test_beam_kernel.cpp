@@ -59,6 +59,7 @@ struct history {
       beams.push_back(dbm::make_damaging_beam(2 * k, 2 * k + 1, a, b, T(189.5e9), T(0.3),
                                               T(1.08e-3), T(9.5e-6), params));
       beams.back().damage_factor = k % 4 == 0 ? T(0) : (k % 4 == 1 ? T(0.5) : T(1));
+      dbm::set_friction_coefficient(beams.back(), k % 3 == 0 ? 0.0 : 0.6);  // read with effect::friction only
       start.push_back(a);
       start.push_back(b);
       const T de = beams.back().modes.delta_e_I;
@@ -106,13 +107,15 @@ void compare_bits(const history<T>& h, int* broken_seen) {
       const auto r = dbm::update_beam<Model>(ref[k], e[2 * k], e[2 * k + 1]);
       const T mine[] = {out.fx[k],  out.fy[k],  out.fz[k],  out.m1x[k], out.m1y[k], out.m1z[k],
                         out.m2x[k], out.m2y[k], out.m2z[k], arr.one_minus_D[k], arr.broken[k],
-                        arr.dissipated_I[k], arr.dissipated_II[k]};
+                        arr.dissipated_I[k], arr.dissipated_II[k], arr.slip_y[k], arr.slip_z[k],
+                        arr.dissipated_friction[k]};
       const T theirs[] = {r.loads.force_1.x(),  r.loads.force_1.y(),  r.loads.force_1.z(),
                           r.loads.moment_1.x(), r.loads.moment_1.y(), r.loads.moment_1.z(),
                           r.loads.moment_2.x(), r.loads.moment_2.y(), r.loads.moment_2.z(),
                           ref[k].damage.one_minus_D, ref[k].damage.broken ? T(1) : T(0),
-                          ref[k].dissipated_I, ref[k].dissipated_II};
-      for (int c = 0; c < 13; ++c) mismatches += !same_bits(mine[c], theirs[c]);
+                          ref[k].dissipated_I, ref[k].dissipated_II, ref[k].slip_y, ref[k].slip_z,
+                          ref[k].dissipated_friction};
+      for (int c = 0; c < 16; ++c) mismatches += !same_bits(mine[c], theirs[c]);
     }
   }
   for (int k = 0; k < n; ++k) *broken_seen += ref[k].damage.broken;
@@ -139,12 +142,15 @@ void compare_all_bits() {
   compare_bits<T, dbm::model<fx::all | fx::host_contact>>(h, &broken);
   compare_bits<T, dbm::model<fx::all | fx::energy_conjugate>>(h, &broken);
   compare_bits<T, dbm::model<fx::damage | fx::torsion | fx::energy_conjugate>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all | fx::friction>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all | fx::friction | fx::host_contact | fx::damage_factor>>(h, &broken);
   // The staged loop (one loop per stage over blocks; 7 leaves a partial block).
   compare_bits<T, dbm::model<fx::none>, dbm::staged_loop<128>>(h, &broken);
   compare_bits<T, dbm::model<>, dbm::staged_loop<128>>(h, &broken);
   compare_bits<T, dbm::model<>, dbm::staged_loop<7>>(h, &broken);
   compare_bits<T, dbm::model<fx::all | fx::damage_factor>, dbm::staged_loop<7>>(h, &broken);
   compare_bits<T, dbm::model<fx::all | fx::energy_conjugate>, dbm::staged_loop<7>>(h, &broken);
+  compare_bits<T, dbm::model<fx::all | fx::friction>, dbm::staged_loop<7>>(h, &broken);
   compare_bits<T, dbm::model<fx::all | fx::printed_closure | fx::smooth_closure | fx::damage_factor>,
                dbm::staged_loop<128>>(h, &broken);
   // The histories do reach rupture (and then keep going: broken beams compared too).
@@ -566,6 +572,7 @@ struct planar_pair {
              Q<T>(Eigen::AngleAxis<T>(T(q[4]), V<T>(1, 0, 0))) * Q<T>(Eigen::AngleAxis<T>(T(q[3]), V<T>(0, 0, 1)))}};
   }
   double dissipated() const { return double(beams[0].dissipated_I) + double(beams[0].dissipated_II); }
+  double friction() const { return double(beams[0].dissipated_friction); }
   template <class Model>
   double stored(const std::array<double, 5>& q) const {
     const auto e = at(q);
@@ -649,24 +656,24 @@ TEST_CASE_TEMPLATE("closure T1: compress, damage by twist while compressed, unlo
   CHECK(std::fabs(extra_n + dissipated_n) <= 0.01 * dissipated_n);
 }
 
-TEST_CASE_TEMPLATE("closure T2: random closed paths: work - change of psi = dissipated >= 0", P,
-                   DBM_ENERGY_ENTRIES) {
-  using T = typename P::first_type;
-  using E = typename P::second_type;
-  using Model = dbm::model<>;
-  INFO(std::string(E::name));
-  // Closed paths q(s) = q0 + A sin(2 pi s) + B (1 - cos(2 pi s)) in (elongation,
-  // transverse motion, both end rotations), in one plane (where the undamaged
-  // beam is exactly conservative, beam.hpp), crossing between tension and
-  // compression, from a random pre-damage; small amplitudes (no damage growth:
-  // the work is the change of psi) and large ones (growth: the excess is the
-  // energy booked as dissipated).
+namespace {
+
+/// Closed paths q(s) = q0 + A sin(2 pi s) + B (1 - cos(2 pi s)) in (elongation,
+/// transverse motion, both end rotations), in one plane (where the undamaged
+/// beam is exactly conservative, beam.hpp), crossing between tension and
+/// compression, from a random pre-damage; small amplitudes (no damage growth:
+/// the work is the change of psi, plus what friction dissipated) and large
+/// ones (growth: the excess is the energy booked as dissipated, by the damage
+/// and by friction).  mu: the face's friction coefficient (effect::friction).
+template <class T, class E, class Model>
+void check_random_closed_paths(double mu) {
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> u(-1, 1);
   const double two_pi = 6.283185307179586;
-  int grew = 0, still = 0;
+  int grew = 0, still = 0, slid = 0;
   for (int trial = 0; trial < 8; ++trial) {
     planar_pair<T> p;
+    dbm::set_friction_coefficient(p.beams[0], mu);
     const double de = double(p.beams[0].modes.delta_e_I), L0 = double(p.L0);
     const double pre = (2.5 + u(rng)) * de, phi_e = de / L0;
     p.template walk<Model, E>([&](double s) { return lerp({0, 0, 0, 0, 0}, {pre, 0, 0, 0, 0}, s); }, 100);
@@ -694,6 +701,7 @@ TEST_CASE_TEMPLATE("closure T2: random closed paths: work - change of psi = diss
     std::vector<loads<T>> l;
     E::template step<Model>(p.beams, p.at(start), l);
     const double psi0 = p.template stored<Model>(start), W0 = p.dissipated(), D0 = double(p.beams[0].damage.damage());
+    const double F0 = p.friction();
     double psi_max = 0;
     for (int k = 0; k <= 64; ++k) psi_max = std::max(psi_max, p.template stored<Model>(path(k / 64.0)));
     // The growth term is first order in the step: 20000 steps keep it below
@@ -701,23 +709,200 @@ TEST_CASE_TEMPLATE("closure T2: random closed paths: work - change of psi = diss
     const int n = 20000;
     const double W = p.template walk<Model, E>(path, n);
     const double psi1 = p.template stored<Model>(start), dissipated = p.dissipated() - W0;
+    const double friction = p.friction() - F0;
     const double D1 = double(p.beams[0].damage.damage());
     const double excess = W - (psi1 - psi0);
-    MESSAGE(std::string(E::name) << " trial " << trial << ": D " << D0 << " -> " << D1 << ", work - dpsi "
-                                 << excess << " J, dissipated " << dissipated << " J, max psi " << psi_max << " J");
+    MESSAGE(std::string(E::name) << " mu " << mu << " trial " << trial << ": D " << D0 << " -> " << D1
+                                 << ", work - dpsi " << excess << " J, dissipated " << dissipated
+                                 << " J, by friction " << friction << " J, max psi " << psi_max << " J");
     REQUIRE(D0 > 0.05);
+    CHECK(friction >= 0);
+    slid += friction > 0;
     if (large) {
       REQUIRE(D1 > D0);
       ++grew;
       CHECK(dissipated > 0);
-      CHECK(std::fabs(excess - dissipated) <= 0.01 * dissipated);
+      CHECK(std::fabs(excess - dissipated - friction) <= 0.01 * (dissipated + friction));
     } else {
       REQUIRE(D1 == D0);
       ++still;
       CHECK(dissipated == 0);
-      CHECK(std::fabs(excess) <= (sizeof(T) == 4 ? 1e-3 : 1e-6) * psi_max);
+      CHECK(std::fabs(excess - friction) <= (sizeof(T) == 4 ? 1e-3 : 1e-6) * psi_max + 0.01 * friction);
     }
   }
   CHECK(grew == 4);
   CHECK(still == 4);
+  if (Model::friction && mu > 0) {
+    CHECK(slid >= 4);  // the large paths slide
+  } else {
+    CHECK(slid == 0);
+  }
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("closure T2: random closed paths: work - change of psi = dissipated >= 0", P,
+                   DBM_ENERGY_ENTRIES) {
+  using E = typename P::second_type;
+  INFO(std::string(E::name));
+  check_random_closed_paths<typename P::first_type, E, dbm::model<>>(0.0);
+}
+
+TEST_CASE_TEMPLATE("friction F3: random closed paths: work - change of psi = damage + friction dissipation", P,
+                   DBM_ENERGY_ENTRIES) {
+  using E = typename P::second_type;
+  INFO(std::string(E::name));
+  check_random_closed_paths<typename P::first_type, E, dbm::model<fx::all | fx::friction>>(0.2);
+}
+
+// ---- friction on the closed face (effect::friction, friction.hpp) ------------------
+
+namespace {
+
+using friction_model = dbm::model<fx::all | fx::friction>;
+
+/// A planar pair broken in tension and back at rest (open: the contact's
+/// onset damage D_c is 1, the slip follows), mu set: a frictional contact pair.
+template <class T, class E>
+planar_pair<T> broken_pair(double mu) {
+  planar_pair<T> p;
+  dbm::set_friction_coefficient(p.beams[0], mu);
+  const double de = double(p.beams[0].modes.delta_e_I);
+  const std::array<double, 5> rest{0, 0, 0, 0, 0}, far{400 * de, 0, 0, 0, 0};
+  p.template walk<friction_model, E>([&](double s) { return lerp(rest, far, s); }, 800);
+  p.template walk<friction_model, E>([&](double s) { return lerp(far, rest, s); }, 800);
+  REQUIRE(p.beams[0].damage.broken);
+  REQUIRE(double(p.beams[0].onset.D) == 1.0);
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("friction F1: a pressed pair slid: the face force plateaus at mu N_c, a cycle dissipates "
+                   "4 mu N (a - mu N / k)",
+                   P, DBM_ENERGY_ENTRIES) {
+  using T = typename P::first_type;
+  using E = typename P::second_type;
+  INFO(std::string(E::name));
+  const double mu = 0.5;
+  planar_pair<T> p = broken_pair<T, E>(mu);
+  const auto c = kernel_constants(p.beams[0]);
+  const double de = double(p.beams[0].modes.delta_e_I), L0 = double(p.L0);
+  // Element 2 on the arc of radius Lc about element 1, orientations fixed: the
+  // compression stays L0 - Lc, so N_c = K_v (L0 - Lc) (D_c = 1); the face
+  // slides by u = L0 beta (the chord turns by beta, both ends by -beta from it).
+  const double a = 3 * dbm::closure_depth_factor * de, Lc = L0 - a;
+  auto arc = [&](double beta) { return std::array<double, 5>{Lc * std::cos(beta) - L0, Lc * std::sin(beta), 0, 0, 0}; };
+  const double N = double(c.K_closure) * a, k = double(c.K_friction);
+  const double u_stick = mu * N / k;  // the spring's elastic range
+  const std::array<double, 5> rest{0, 0, 0, 0, 0};
+  p.template walk<friction_model, E>([&](double s) { return lerp(rest, arc(0), s); }, 200);
+  CHECK(p.friction() == 0);  // pressed without sliding
+  // The face force at beta: its parts along and across the chord (on element 2).
+  auto face_force = [&](double beta, double& along, double& across) {
+    std::vector<loads<T>> l;
+    E::template step<friction_model>(p.beams, p.at(arc(beta)), l);  // same state: no slip, no work
+    const V<T> F2 = -l[0].f1;
+    along = double(F2.x()) * std::cos(beta) + double(F2.y()) * std::sin(beta);
+    across = -double(F2.x()) * std::sin(beta) + double(F2.y()) * std::cos(beta);
+  };
+  const double B = 4 * u_stick / L0;  // amplitude: 4 times the elastic range
+  const int n = 4000;
+  // Sticking: the force grows at k (times L0 / Lc: the shear pair balances the
+  // moments of the lever arms L0 / 2 over the chord Lc).
+  p.template walk<friction_model, E>([&](double s) { return arc(0.5 * B / 4 * s); }, n / 8);
+  double along, across;
+  face_force(0.5 * B / 4, along, across);
+  DBM_CHECK_CLOSE(along, N, 1e-3, 0);
+  DBM_CHECK_CLOSE(std::fabs(across), 0.5 * u_stick * k * L0 / Lc, sizeof(T) == 4 ? 1e-3 : 1e-6, 0);
+  CHECK(p.friction() == 0);
+  // Sliding: the plateau mu N_c.
+  p.template walk<friction_model, E>([&](double s) { return arc(B * (0.125 + 0.875 * s)); }, n);
+  face_force(B, along, across);
+  DBM_CHECK_CLOSE(along, N, 1e-3, 0);
+  DBM_CHECK_CLOSE(std::fabs(across), mu * N * L0 / Lc, sizeof(T) == 4 ? 1e-3 : 1e-6, 0);
+  const double slid = p.friction();
+  DBM_CHECK_CLOSE(slid, mu * N * (B * L0 - u_stick), sizeof(T) == 4 ? 1e-3 : 1e-5, 0);
+  // One cycle B -> -B -> B: 4 mu N (a - mu N / k) with a = L0 B, and the work
+  // supplied over it is what friction dissipated (the state is back).
+  const double psi0 = p.template stored<friction_model>(arc(B));
+  // (Each walk's state is at the midpoint of its last step: face_force takes
+  // it to the turning point, else every turn would miss half a step of slide.)
+  double W = p.template walk<friction_model, E>([&](double s) { return arc(B * (1 - 2 * s)); }, 2 * n);
+  face_force(-B, along, across);
+  W += p.template walk<friction_model, E>([&](double s) { return arc(B * (-1 + 2 * s)); }, 2 * n);
+  face_force(B, along, across);
+  const double cycle = p.friction() - slid, expected = 4 * mu * N * (L0 * B - u_stick);
+  MESSAGE(std::string(E::name) << ": cycle dissipated " << cycle << " J, expected " << expected << " J, work " << W
+                               << " J, stored change " << p.template stored<friction_model>(arc(B)) - psi0 << " J");
+  DBM_CHECK_CLOSE(cycle, expected, sizeof(T) == 4 ? 2e-3 : 1e-5, 0);
+  DBM_CHECK_CLOSE(W, cycle, sizeof(T) == 4 ? 1e-2 : 1e-4, 0);
+  CHECK(p.beams[0].dissipated_II == 0);  // broken: no more damage dissipation
+}
+
+TEST_CASE_TEMPLATE("friction F2: the slip and the face loads are objective (rigid motions after set-up)", T, float,
+                   double) {
+  // A damaged pair compressed and slid in bending and shear, the same path
+  // again with both elements turned by R: loads turned by R, the same slip,
+  // damage and dissipation.
+  planar_pair<T> ref;
+  dbm::set_friction_coefficient(ref.beams[0], 0.3);
+  const double de = double(ref.beams[0].modes.delta_e_I), L0 = double(ref.L0);
+  auto path = [&](double s) {
+    const double c = s < 0.2 ? s / 0.2 : 1;
+    return std::array<double, 5>{s < 0.1 ? 30 * de * s : (3 - 30 * c) * de, 12 * de * std::sin(9 * s),
+                                 2 * de / L0 * std::sin(5 * s), -6 * de / L0 * std::sin(7 * s), 0};
+  };
+  const Q<T> R(Eigen::AngleAxis<T>(T(2.4), V<T>(T(0.3), T(-0.5), T(0.8)).normalized()));
+  planar_pair<T> turned = ref;
+  std::vector<loads<T>> l1, l2;
+  double worst_force = 0, scale = 0;
+  const int n = 3000;
+  for (int k = 1; k <= n; ++k) {
+    const auto e = ref.at(path(double(k) / n));
+    auto m = e;
+    for (auto& st : m) st.position = R * st.position, st.orientation = (R * st.orientation).normalized();
+    via_update_beam::step<friction_model>(ref.beams, e, l1);
+    via_update_beam::step<friction_model>(turned.beams, m, l2);
+    worst_force = std::max(worst_force, double((R * l1[0].f1 - l2[0].f1).norm()));
+    scale = std::max(scale, double(l1[0].f1.norm()));
+  }
+  const auto& a = ref.beams[0];
+  const auto& b = turned.beams[0];
+  MESSAGE("D " << a.damage.damage() << ", slip " << a.slip_y << ", " << a.slip_z << " m, friction "
+               << a.dissipated_friction << " J; worst force difference " << worst_force << " of " << scale << " N");
+  REQUIRE(a.dissipated_friction > 0);
+  REQUIRE(a.damage.damage() > 0.1);
+  // Rounding of the turned positions (eps L0) against the openings (de).
+  const double tol = std::numeric_limits<T>::epsilon() * L0 / de * 64;
+  CHECK(worst_force <= tol * scale);
+  DBM_CHECK_CLOSE(b.slip_y, a.slip_y, tol, tol * de);
+  DBM_CHECK_CLOSE(b.slip_z, a.slip_z, tol, tol * de);
+  DBM_CHECK_CLOSE(b.dissipated_friction, a.dissipated_friction, tol, 0);
+  DBM_CHECK_CLOSE(b.damage.one_minus_D, a.damage.one_minus_D, tol, 0);
+}
+
+TEST_CASE_TEMPLATE("friction F4: mu = 0 changes nothing; mu is checked", T, float, double) {
+  // Along histories to rupture (compression included), the friction model
+  // with mu = 0 gives the loads and damage of the model without it.
+  history<T> h(500, 7);
+  for (auto& b : h.beams) dbm::set_friction_coefficient(b, 0.0);
+  auto with = h.beams, without = h.beams;
+  std::vector<dbm::element_state<T>> e = h.start;
+  long differ = 0;
+  for (int step = 0; step < 24; ++step) {
+    h.advance(e);
+    for (std::size_t k = 0; k < h.beams.size(); ++k) {
+      const auto r1 = dbm::update_beam<friction_model>(with[k], e[2 * k], e[2 * k + 1]);
+      const auto r2 = dbm::update_beam<dbm::model<>>(without[k], e[2 * k], e[2 * k + 1]);
+      differ += r1.loads.force_1 != r2.loads.force_1 || r1.loads.moment_1 != r2.loads.moment_1 ||
+                r1.loads.moment_2 != r2.loads.moment_2 || with[k].damage.one_minus_D != without[k].damage.one_minus_D;
+      differ += with[k].dissipated_friction != T(0);
+    }
+  }
+  CHECK(differ == 0);
+  for (double bad : {-0.1, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    CAPTURE(bad);
+    CHECK(dbm_test::rejected([&] { dbm::set_friction_coefficient(with[0], bad); }) == "friction coefficient mu");
+  }
 }

@@ -359,6 +359,39 @@ TEST_CASE("tension, unloading, compression: closure restores the initial stiffne
   DBM_CHECK_CLOSE(without.E_compression.slope, without.E_unloading.slope, 0.3, 0.0);
 }
 
+TEST_CASE("tension, unloading, compression with friction: booked balance, a stiffer reloading that grows with mu") {
+  // What friction changes in Fig. 13's test (docs/friction.md): the closing
+  // faces stick, so the compressive reloading is stiffer, more so with mu;
+  // the residual strain at zero stress moves little (the faces are still open
+  // there), so it is only checked to be there.
+  auto o = small(ex::loading_program::tension_unload_compression);
+  o.max_strain = 1.2e-3;
+  const auto s = ex::build_cylinder(o);
+  using friction_model = dbm::model<dbm::effect::all | dbm::effect::friction>;
+  std::vector<double> stiffness, friction;
+  for (double mu : {0.0, 0.5, 1.0}) {
+    auto om = o;
+    om.friction = mu;
+    const auto r = mu > 0 ? ex::run_cylinder_test<friction_model>(om, s) : ex::run_cylinder_test<ex::with_closure>(om, s);
+    REQUIRE(r.completed);
+    CHECK(r.balance_holds());  // friction's dissipation booked: within 2% throughout
+    REQUIRE(r.E_compression.points >= 3);
+    CHECK(r.residual_strain > 0);
+    CHECK(r.residual_strain < r.reversal_strain);
+    stiffness.push_back(r.E_compression.slope / r.E_initial.slope);
+    friction.push_back(r.curve.back().energy.friction);
+    MESSAGE("mu " << mu << ": residual strain " << r.residual_strain << " (reversal at " << r.reversal_strain
+                  << "), compression / initial E " << stiffness.back() << ", friction "
+                  << r.curve.back().energy.friction << " J of " << r.curve.back().energy.external_work
+                  << " J supplied, largest balance error " << r.max_energy_error);
+  }
+  CHECK(friction[0] == 0);
+  CHECK(friction[1] > 0);
+  CHECK(friction[2] > 0);
+  CHECK(stiffness[1] > stiffness[0]);
+  CHECK(stiffness[2] > stiffness[1]);
+}
+
 #endif  // DBM_CYLINDER_TESTS_SANITIZED
 
 TEST_CASE("restart: a run continued from its checkpoint is the uninterrupted run, bit for bit") {

@@ -307,6 +307,51 @@ TEST_CASE("bad input: clear errors") {
   CHECK_THROWS_AS(dbm::lattice::integrator<double>(g, bad_material), dbm::parameter_error);
 }
 
+TEST_CASE("friction: mu refused without effect::friction or out of range; the balance books its dissipation") {
+  using friction_model = dbm::model<fx::all | fx::friction>;
+  const dbm_test::grid_lattice g(3, 3, 6);
+  auto m = concrete();
+  m.friction = 0.5;
+  CHECK(dbm_test::rejected([&] { dbm::lattice::integrator<double>(g, m); }) == "friction coefficient mu");
+  for (double bad : {-0.1, std::numeric_limits<double>::quiet_NaN()}) {
+    auto mb = concrete();
+    mb.friction = bad;
+    CHECK(dbm_test::rejected([&] { dbm::lattice::integrator<double, friction_model>(g, mb); }) ==
+          "friction coefficient mu");
+  }
+  // Pulled apart, then pressed back together while the top slides sideways:
+  // the broken faces close and rub.  What went in is kinetic, stored, dissipated
+  // by damage and by friction.
+  dbm::lattice::integrator<double, friction_model> lat(g, m, 0.1);
+  const auto [bottom, top] = tension(lat, g, 2.0);
+  (void)bottom;
+  while (lat.broken_count() < 9 && lat.steps() < 200000) lat.run(50);
+  REQUIRE(lat.broken_count() >= 9);
+  const double opened = lat.imposed_displacement(top, dof::z);
+  lat.impose_velocity(top, dof::z, -2.0);
+  lat.impose_velocity(top, dof::x, 2.0);
+  double worst = 0;
+  while (lat.imposed_displacement(top, dof::z) > -2 * opened) {
+    lat.run(50);
+    worst = std::max(worst, lat.energy().balance_error());
+  }
+  const auto e = lat.energy();
+  MESSAGE("work " << e.external_work << " J, damage " << e.dissipated << " J, friction " << e.friction
+                  << " J, largest balance error " << worst << ", at the end " << e.balance_error());
+  // The rubbing faces take a share of what the fracture dissipated (measured 0.15).
+  CHECK(e.friction > 0.05 * e.dissipated);
+  CHECK(worst <= 0.02);
+  // Without friction, the same path books none.
+  dbm::lattice::integrator<double> plain(g, concrete(), 0.1);
+  const auto [b2, t2] = tension(plain, g, 2.0);
+  (void)b2;
+  while (plain.broken_count() < 9 && plain.steps() < 200000) plain.run(50);
+  plain.impose_velocity(t2, dof::z, -2.0);
+  plain.impose_velocity(t2, dof::x, 2.0);
+  while (plain.imposed_displacement(t2, dof::z) > -2 * opened) plain.run(50);
+  CHECK(plain.energy().friction == 0);
+}
+
 TEST_CASE("snap-back policy raise_energy: the beams get the smallest admissible energy") {
   const dbm_test::grid_lattice g(3, 3, 3);
   auto m = concrete();

@@ -63,6 +63,9 @@ struct material {
   damage_parameters<double> damage;
   shear_stiffness_form shear_form = shear_stiffness_form::euler_bernoulli;
   snap_back_policy snap_back = snap_back_policy::reject;
+  /// Coulomb coefficient mu of every face (effect::friction, friction.hpp);
+  /// != 0 needs a model with effect::friction.
+  double friction = 0;
 };
 
 /// What may differ from the material for one beam (paper section 4: the
@@ -91,6 +94,8 @@ struct energies {
   /// elongation) and dissipated_II (dD times the bending, shear and torsion
   /// energy, the deformations of mode II*).
   double dissipated_mode_I = 0, dissipated_mode_II = 0;
+  /// Dissipated by the faces' Coulomb friction (effect::friction), not by damage.
+  double friction = 0;
   /// With integrator::set_dissipation_split(true) (split true): dissipated again,
   /// by what was released (axial; bending and shear; torsion) and by eq 12's
   /// weights (the mode I* and II* terms of G~_f at the mixity of each beam's
@@ -102,7 +107,7 @@ struct energies {
     double eq12_mode_I = 0, eq12_mode_II = 0;         ///< by eq 12's weights
     double total() const { return axial + bending_shear + torsion; }
   } dissipation_split;
-  double balance() const { return kinetic + elastic + dissipated + damping - external_work - initial; }
+  double balance() const { return kinetic + elastic + dissipated + friction + damping - external_work - initial; }
   /// |balance()| over the energy supplied so far (external work plus the
   /// initial energy), 0 before any: the measure every example reports (its
   /// largest value over a run; a run above 2% broke its balance).
@@ -145,6 +150,10 @@ public:
       throw parameter_error("mass/inertia size", double(s.mass.size()),
                             "== number of elements (" + std::to_string(n) + ")");
     dbm::detail::require_open_interval("dt_ratio", dt_ratio, 0.0, 1.0);
+    require_friction_coefficient(m.friction);
+    if (m.friction != 0.0 && !Model::friction)
+      throw parameter_error("friction coefficient mu", m.friction,
+                            "0 (the model has no effect::friction, which would ignore it)");
     position_.resize(n);
     velocity_.assign(n, vec3<T>::Zero());
     omega_.assign(n, vec3<T>::Zero());
@@ -200,6 +209,7 @@ public:
       beams_.push_back(make_damaging_beam(b.i, b.j, state(b.i), state(b.j), T(m.E0), T(m.nu),
                                           T(b.radius), T(b.A_voronoi), p, m.shear_form));
       beams_.back().damage_factor = T(factor);
+      set_friction_coefficient(beams_.back(), m.friction);
       ++degree[b.i];
       ++degree[b.j];
     }
@@ -457,7 +467,7 @@ public:
   energies energy() const {
     energies e;
     const int n = element_count(), nb = beam_count();
-    double kin = 0, el = 0, dis_I = 0, dis_II = 0;
+    double kin = 0, el = 0, dis_I = 0, dis_II = 0, fric = 0;
     sync_beams();
     for (int i = 0; i < n; ++i)
       kin += 0.5 * (double(mass_[i]) * velocity_[i].template cast<double>().squaredNorm() +
@@ -467,12 +477,14 @@ public:
       el += double(stored_energy<Model>(beam, state(beam.bond.i), state(beam.bond.j)));
       dis_I += double(beam.dissipated_I);
       dis_II += double(beam.dissipated_II);
+      fric += double(beam.dissipated_friction);
     }
     e.kinetic = kin;
     e.elastic = el;
     e.dissipated = dis_I + dis_II;
     e.dissipated_mode_I = dis_I;
     e.dissipated_mode_II = dis_II;
+    e.friction = fric;
     e.dissipation_split = split_;
     e.damping = damping_work_;
     e.external_work = external_work_;
@@ -498,10 +510,12 @@ public:
   /// The part of bytes_per_beam() a step reads and writes: state, constants,
   /// outputs and gather entries (the set-up copy is not touched by a step, nor
   /// the damage factors without effect::damage_factor, nor the closure's onset
-  /// state without the default closure).
+  /// state without the default closure, nor friction's constants and state
+  /// without effect::friction).
   static constexpr std::size_t step_bytes_per_beam() {
     return beam_arrays<T>::bytes_per_beam() - (Model::damage_factor ? 0 : sizeof(T)) -
-           (Model::onset_closure ? 0 : beam_state<T>::onset_count * sizeof(T)) +
+           (Model::onset_closure ? 0 : beam_state<T>::onset_count * sizeof(T)) -
+           (Model::friction ? 0 : (2 + beam_state<T>::friction_count) * sizeof(T)) +
            beam_load_arrays<T>::bytes_per_beam() + 2 * sizeof(int);
   }
   /// Memory of the per-element data, bytes per element: position, velocity,

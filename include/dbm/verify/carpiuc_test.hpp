@@ -287,6 +287,9 @@ struct carpiuc_options {
   /// t_model = thickness_factor sqrt(A / N) (see the header comment).
   double thickness_factor = 0.5;
   double dt_ratio = 0.1;
+  /// Coulomb coefficient mu of the closed faces (lattice::material::friction;
+  /// != 0 needs a Model with effect::friction).
+  double friction = 0;
   double duration = 0.006;  ///< s, of the built-in path (about 80 wave transits of the plate)
   long samples = 2000;     ///< points of the force curves over the path
 };
@@ -334,6 +337,7 @@ struct carpiuc_result {
   /// above lattice::balance_tolerance the run's results do not count.
   double max_energy_error = 0;
   bool balance_holds() const { return lattice::balance_holds(max_energy_error); }
+  double friction_J = 0;  ///< energy dissipated by friction (effect::friction), J of the model thickness
   std::vector<carpiuc_point> curve;
   std::vector<carpiuc_stage> stages;
   std::vector<Eigen::Vector3d> beam_midpoint;
@@ -459,6 +463,7 @@ carpiuc_result run_carpiuc(const carpiuc_options& o, const carpiuc_specimen& c, 
   };
   lt::material m{r.E_mu, o.nu_mu, dbm::make_damage_parameters(o.G_f, o.eps_e, o.alpha)};
   m.snap_back = lt::snap_back_policy::raise_energy;
+  m.friction = o.friction;
   lt::integrator<double, Model> lat(s, m, o.dt_ratio, per_beam);
   r.raised_beams = lat.raised_beams();
 
@@ -541,6 +546,7 @@ carpiuc_result run_carpiuc(const carpiuc_options& o, const carpiuc_specimen& c, 
     }
     p.energy = lat.energy();
     r.max_energy_error = std::max(r.max_energy_error, p.energy.balance_error());
+    r.friction_J = p.energy.friction;
     r.peak_F_z = std::max(r.peak_F_z, p.F_z);
     r.min_F_z = std::min(r.min_F_z, p.F_z);
     r.peak_F_y = std::max(r.peak_F_y, std::abs(p.F_y));

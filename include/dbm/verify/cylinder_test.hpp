@@ -77,6 +77,9 @@ struct cylinder_test_options {
   double G_f = 50, eps_e = 8e-5, alpha = 8;
   double dt_ratio = 0.1;
   double damping = 0;  ///< local numerical damping (only with effect::damping in the model)
+  /// Coulomb coefficient mu of the closed faces (lattice::material::friction;
+  /// != 0 needs a Model with effect::friction).
+  double friction = 0;
   /// Keep the state on disk every checkpoint_every steps (0: never): the
   /// lattice's and the run's (the curve so far, the loading program's phase),
   /// so that restart_path can continue from it; a NaN's error names it.
@@ -183,6 +186,11 @@ struct cylinder_test_result {
   /// damping against the supports' work): energy the run created or lost.  Above
   /// lattice::balance_tolerance the run's results do not count.
   double max_energy_error = 0;
+  /// Tension-unload-compression: the strain where the stress first falls to
+  /// zero after the reversal (linear between the two samples around it; NaN
+  /// if it never does).  Without friction a damage model unloads towards the
+  /// origin; a residual strain is what friction locks in (docs/model.md 7.1).
+  double residual_strain = std::numeric_limits<double>::quiet_NaN();
   long restart_step = -1;  ///< the checkpoint's step this run continued from (-1: from rest)
   bool balance_holds() const { return lattice::balance_holds(max_energy_error); }
   std::vector<curve_point> curve;
@@ -374,6 +382,7 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
   const auto start = std::chrono::steady_clock::now();
   lt::material m{o.E_mu, o.nu_mu, dbm::make_damage_parameters(o.G_f, o.eps_e, o.alpha)};
   m.snap_back = lt::snap_back_policy::raise_energy;
+  m.friction = o.friction;
   // Per-beam energies and damage factors, when the specimen's fracture-energy
   // scaling is not eq 8 (lattice::fracture_energy_factor) or the end layers are
   // protected (F_D from the beam midpoint's distance to the nearer end face).
@@ -582,6 +591,13 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
     r.E_unloading = detail::fit_slope(r.curve, 1, 0.2 * r.reversal_stress, 0.8 * r.reversal_stress, false, 0);
     r.E_compression = detail::fit_slope(r.curve, 1, -0.9 * r.peak_compressive_stress,
                                         -0.2 * r.peak_compressive_stress, false, 0);
+    for (std::size_t k = 1; k < r.curve.size(); ++k) {
+      const curve_point &a = r.curve[k - 1], &b = r.curve[k];
+      if (b.leg == 1 && a.leg == 1 && a.stress > 0 && b.stress <= 0) {
+        r.residual_strain = a.strain + (b.strain - a.strain) * a.stress / (a.stress - b.stress);
+        break;
+      }
+    }
   }
   r.wall_s = wall_now();
   return r;
@@ -605,7 +621,7 @@ public:
         dir + "/stress_strain.csv",
         std::vector<std::string>{"step", "time_s", "strain", "stress_Pa", "displacement_m", "leg",
                                  "broken_beams", "kinetic_J", "elastic_J", "dissipated_J", "damping_J",
-                                 "external_work_J", "extensometer_strain"},
+                                 "external_work_J", "extensometer_strain", "friction_J"},
         20);
   }
 
@@ -676,7 +692,8 @@ private:
   void write_row(const curve_point& p) {
     const auto& e = p.energy;
     csv_->row({double(p.step), p.time, p.strain, p.stress, p.displacement, double(p.leg), double(p.broken),
-               e.kinetic, e.elastic, e.dissipated, e.damping, e.external_work, p.extensometer_strain});
+               e.kinetic, e.elastic, e.dissipated, e.damping, e.external_work, p.extensometer_strain,
+               e.friction});
   }
   void write_damage_csv(const std::string& stem, const damage_snapshot& d) const {
     lattice::csv_writer c(dir_ + "/" + stem + ".csv", {"x_m", "y_m", "z_m", "D", "broken"}, 4096);
