@@ -109,7 +109,7 @@ struct beam_arrays {
   /// Bytes per beam of these arrays (memory; a step without
   /// effect::damage_factor does not touch damage_factor, one T of them, nor
   /// without the default closure its onset state, nor without effect::friction
-  /// its two constants and three state values).
+  /// its constant and three state values).
   static constexpr std::size_t bytes_per_beam() {
     return 2 * sizeof(int) + (beam_constants<T>::count + beam_state<T>::count) * sizeof(T);
   }

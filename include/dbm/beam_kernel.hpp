@@ -168,8 +168,8 @@ void set_friction_coefficient(damaging_beam<T>& b, double mu) {
 //   dissipated_I, dissipated_II   the damage state
 //   onset_D, onset_theta_*  the default closure's state at contact onset
 //                     (closure_onset), stored only by a model with it
-//   K_friction        G0 A_voronoi / L0, k_t of friction.hpp (read with effect::friction)
-//   friction_coefficient  mu (read with effect::friction)
+//   friction_coefficient  mu (read with effect::friction; its spring's k_t is
+//                     formed from K_closure, friction_stiffness_of below)
 //   slip_y, slip_z, dissipated_friction  effect::friction's state, stored
 //                     only by a model with it
 #define DBM_BEAM_CONSTANT_FIELDS(X)                                                        \
@@ -180,7 +180,7 @@ void set_friction_coefficient(damaging_beam<T>& b, double mu) {
   X(radius)                                                                                \
   X(K_closure)                                                                             \
   X(damage_factor)                                                                         \
-  X(K_friction) X(friction_coefficient)
+  X(friction_coefficient)
 #define DBM_BEAM_DAMAGE_STATE_FIELDS(X) X(one_minus_D) X(broken) X(dissipated_I) X(dissipated_II)
 #define DBM_BEAM_ONSET_STATE_FIELDS(X) \
   X(onset_D) X(onset_theta_y1) X(onset_theta_z1) X(onset_theta_y2) X(onset_theta_z2) X(onset_theta_t)
@@ -251,7 +251,6 @@ beam_constants<T> kernel_constants(const damaging_beam<T>& b) {
   c.radius = m.radius;
   c.K_closure = closure_stiffness(T(1), p.E0, b.A_voronoi, p.L0);
   c.damage_factor = b.damage_factor;
-  c.K_friction = friction_stiffness(p.shear_modulus(), b.A_voronoi, p.L0);
   c.friction_coefficient = b.friction_coefficient;
   return c;
 }
@@ -330,6 +329,27 @@ void set_kernel_state(damaging_beam<T>& b, const beam_state<T>& s) {
   b.dissipated_friction = s.dissipated_friction;
 }
 
+/// Writes back what a step of Model changes: the damage state, the onset state
+/// with the default closure, friction's with effect::friction (the rest of the
+/// beam is neither written nor, once inlined, read: a model pays no memory
+/// traffic for the state of effects it does not have).
+template <class Model, class T>
+void store_kernel_state(damaging_beam<T>& b, const beam_state<T>& s) {
+  if constexpr (Model::damage) {
+    b.damage.one_minus_D = s.one_minus_D;
+    b.damage.broken = s.broken != T(0);
+    b.dissipated_I = s.dissipated_I;
+    b.dissipated_II = s.dissipated_II;
+  }
+  if constexpr (Model::onset_closure)
+    b.onset = closure_onset<T>{s.onset_D, s.onset_theta_y1, s.onset_theta_z1,
+                               s.onset_theta_y2, s.onset_theta_z2, s.onset_theta_t};
+  if constexpr (Model::friction) {
+    b.slip_y = s.slip_y, b.slip_z = s.slip_z;
+    b.dissipated_friction = s.dissipated_friction;
+  }
+}
+
 /// What one step of the kernel computed: the loads (force on element 1, on
 /// element 2 it is the opposite; moments on each end; world frame) and, with
 /// effect::damage, the intermediate values (zero without it).
@@ -391,6 +411,15 @@ DBM_INLINE onset_response<T> onset_response_of(const beam_constants<T>& c, const
 template <class Model, class T>
 DBM_INLINE T face_stiffness_of(const beam_constants<T>& c, const beam_state<T>& s) {
   return Model::host_contact ? select(s.onset_D < T(1), c.K_closure, T(0)) : c.K_closure;
+}
+
+/// k_t = G0 A_voronoi / L0 of the friction spring (friction.hpp): K_v times
+/// G0 / E0, the ratio read from the section's GJ_L0 / EI2_L0 (J = 2 I).  Formed
+/// in the friction stage, not stored: a constant more would cost every model
+/// its copy and its division in kernel_constants (measured +5% on update_beam).
+template <class T>
+DBM_INLINE T friction_stiffness_of(const beam_constants<T>& c) {
+  return c.K_closure * (c.GJ_L0 / c.EI2_L0);
 }
 
 /// The tangential displacement of the face (friction.hpp): the relative
@@ -537,7 +566,7 @@ DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T
         const bool compressed = (k.elongation < T(0)) & finite;
         const T N_c = select(compressed, T(-(s.onset_D * face_stiffness_of<Model>(c, s)) * k.elongation), T(0));
         const face_displacement<T> u = face_displacement_of(c, k);
-        const friction_terms<T> fr = friction_step(T(s.onset_D * c.K_friction), T(c.friction_coefficient * N_c),
+        const friction_terms<T> fr = friction_step(T(s.onset_D * friction_stiffness_of(c)), T(c.friction_coefficient * N_c),
                                                    compressed, finite, u.y, u.z, s.slip_y, s.slip_z);
         s.slip_y = fr.slip_y, s.slip_z = fr.slip_z;
         s.dissipated_friction += fr.dissipated;
@@ -620,7 +649,7 @@ T beam_stored_energy(const beam_constants<T>& c, const beam_state<T>& s, const T
     T stored = s.one_minus_D * e.total() + cl.energy;
     if constexpr (Model::friction) {
       const detail::face_displacement<T> u = detail::face_displacement_of(c, k);
-      stored += detail::friction_energy(T(s.onset_D * c.K_friction), u.y, u.z, s.slip_y, s.slip_z);
+      stored += detail::friction_energy(T(s.onset_D * detail::friction_stiffness_of(c)), u.y, u.z, s.slip_y, s.slip_z);
     }
     return stored;
   }

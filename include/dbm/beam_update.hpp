@@ -49,7 +49,7 @@ beam_update_result<T> update_beam(damaging_beam<T>& beam, const element_state<T>
   const beam_step_result<T> k =
       beam_step<Model>(c, s, e1.position.data(), e1.orientation.coeffs().data(), e2.position.data(),
                        e2.orientation.coeffs().data());
-  if constexpr (Model::damage) set_kernel_state(beam, s);
+  store_kernel_state<Model>(beam, s);
   beam_update_result<T> r;
   for (int i = 0; i < 3; ++i)
     r.loads.force_1[i] = k.force_1[i], r.loads.moment_1[i] = k.moment_1[i], r.loads.moment_2[i] = k.moment_2[i];

@@ -793,7 +793,11 @@ TEST_CASE_TEMPLATE("friction F1: a pressed pair slid: the face force plateaus at
   // slides by u = L0 beta (the chord turns by beta, both ends by -beta from it).
   const double a = 3 * dbm::closure_depth_factor * de, Lc = L0 - a;
   auto arc = [&](double beta) { return std::array<double, 5>{Lc * std::cos(beta) - L0, Lc * std::sin(beta), 0, 0, 0}; };
-  const double N = double(c.K_closure) * a, k = double(c.K_friction);
+  const double N = double(c.K_closure) * a, k = double(dbm::detail::friction_stiffness_of(c));
+  // k_t = G0 A_voronoi / L0 (docs/model.md section 7.1), formed from K_v:
+  const auto& pr = p.beams[0].bond.props;
+  DBM_CHECK_CLOSE(k, double(dbm::friction_stiffness(pr.shear_modulus(), p.beams[0].A_voronoi, pr.L0)),
+                  sizeof(T) == 4 ? 1e-6 : 1e-14, 0);
   const double u_stick = mu * N / k;  // the spring's elastic range
   const std::array<double, 5> rest{0, 0, 0, 0, 0};
   p.template walk<friction_model, E>([&](double s) { return lerp(rest, arc(0), s); }, 200);

@@ -515,7 +515,7 @@ public:
   static constexpr std::size_t step_bytes_per_beam() {
     return beam_arrays<T>::bytes_per_beam() - (Model::damage_factor ? 0 : sizeof(T)) -
            (Model::onset_closure ? 0 : beam_state<T>::onset_count * sizeof(T)) -
-           (Model::friction ? 0 : (2 + beam_state<T>::friction_count) * sizeof(T)) +
+           (Model::friction ? 0 : (1 + beam_state<T>::friction_count) * sizeof(T)) +
            beam_load_arrays<T>::bytes_per_beam() + 2 * sizeof(int);
   }
   /// Memory of the per-element data, bytes per element: position, velocity,
