@@ -316,17 +316,31 @@ beam_state<T> kernel_state(const damaging_beam<T>& b) {
                        o.theta_t, b.slip_y, b.slip_z, b.dissipated_friction};
 }
 
+namespace detail {
+/// Writes the chosen groups of a kernel state into a beam (the damage state;
+/// the closure's onset state; friction's): the one writer of both entry points below.
+template <bool Damage, bool Onset, bool Friction, class T>
+void write_kernel_state(damaging_beam<T>& b, const beam_state<T>& s) {
+  if constexpr (Damage) {
+    b.damage.one_minus_D = s.one_minus_D;
+    b.damage.broken = s.broken != T(0);
+    b.dissipated_I = s.dissipated_I;
+    b.dissipated_II = s.dissipated_II;
+  }
+  if constexpr (Onset)
+    b.onset = closure_onset<T>{s.onset_D, s.onset_theta_y1, s.onset_theta_z1,
+                               s.onset_theta_y2, s.onset_theta_z2, s.onset_theta_t};
+  if constexpr (Friction) {
+    b.slip_y = s.slip_y, b.slip_z = s.slip_z;
+    b.dissipated_friction = s.dissipated_friction;
+  }
+}
+}  // namespace detail
+
 /// Writes a kernel state back into a beam.
 template <class T>
 void set_kernel_state(damaging_beam<T>& b, const beam_state<T>& s) {
-  b.damage.one_minus_D = s.one_minus_D;
-  b.damage.broken = s.broken != T(0);
-  b.dissipated_I = s.dissipated_I;
-  b.dissipated_II = s.dissipated_II;
-  b.onset = closure_onset<T>{s.onset_D, s.onset_theta_y1, s.onset_theta_z1,
-                             s.onset_theta_y2, s.onset_theta_z2, s.onset_theta_t};
-  b.slip_y = s.slip_y, b.slip_z = s.slip_z;
-  b.dissipated_friction = s.dissipated_friction;
+  detail::write_kernel_state<true, true, true>(b, s);
 }
 
 /// Writes back what a step of Model changes: the damage state, the onset state
@@ -335,19 +349,7 @@ void set_kernel_state(damaging_beam<T>& b, const beam_state<T>& s) {
 /// traffic for the state of effects it does not have).
 template <class Model, class T>
 void store_kernel_state(damaging_beam<T>& b, const beam_state<T>& s) {
-  if constexpr (Model::damage) {
-    b.damage.one_minus_D = s.one_minus_D;
-    b.damage.broken = s.broken != T(0);
-    b.dissipated_I = s.dissipated_I;
-    b.dissipated_II = s.dissipated_II;
-  }
-  if constexpr (Model::onset_closure)
-    b.onset = closure_onset<T>{s.onset_D, s.onset_theta_y1, s.onset_theta_z1,
-                               s.onset_theta_y2, s.onset_theta_z2, s.onset_theta_t};
-  if constexpr (Model::friction) {
-    b.slip_y = s.slip_y, b.slip_z = s.slip_z;
-    b.dissipated_friction = s.dissipated_friction;
-  }
+  detail::write_kernel_state<Model::damage, Model::onset_closure, Model::friction>(b, s);
 }
 
 /// What one step of the kernel computed: the loads (force on element 1, on
