@@ -1,6 +1,6 @@
 // One integrator step of the paper's cylinder (5700 and 22000 elements) and its
 // phases: the beam loop, the gather, the element update; 1 and 2 threads;
-// the full DBM model, its energy-conjugate variant, with friction, and elastic beams; and,
+// double, float and mixed (double elements, float beams); the full DBM model, its energy-conjugate variant, with friction, and elastic beams; and,
 // beside the elastic beam loop, a plain hand-written elastic loop over the
 // same arrays (what the effects switched off must not cost more than).  Counters: ns_per_beam and
 // ns_per_element, real time per step divided by the beam or element count.
@@ -35,14 +35,15 @@ const lt::specimen& cylinder(int elements) {
   return *s;
 }
 
-// The cylinder tension set-up of examples/cylinder_tension.cpp, a few steps in.
-template <class T, class Model>
-std::unique_ptr<lt::integrator<T, Model>> tension(int elements) {
+// The cylinder tension set-up of examples/cylinder_tension.cpp, a few steps in;
+// B: the beams' scalar (float with T = double: the mixed precision).
+template <class T, class Model, class B = T>
+std::unique_ptr<lt::integrator<T, Model, B>> tension(int elements) {
   const lt::specimen& s = cylinder(elements);
   lt::material m{100.3e9, 0.3, dbm::make_damage_parameters(50.0, 8e-5, 8.0)};
   m.snap_back = lt::snap_back_policy::raise_energy;
   if constexpr (Model::friction) m.friction = 0.6;
-  auto lat = std::make_unique<lt::integrator<T, Model>>(s, m, 0.1);
+  auto lat = std::make_unique<lt::integrator<T, Model, B>>(s, m, 0.1);
   std::vector<int> bottom, top;
   for (int i = 0; i < s.element_count(); ++i) {
     if (s.position[i].z() < s.min_distance) bottom.push_back(i);
@@ -77,11 +78,11 @@ void counters(benchmark::State& state, const Lat& lat) {
 
 enum class phase { step, beams, gather, elements };
 
-template <class T, class Model, phase P>
+template <class T, class Model, phase P, class B = T>
 void BM_lattice(benchmark::State& state) {
   const int elements = int(state.range(0)), threads = int(state.range(1));
   set_threads(threads);
-  auto lat = tension<T, Model>(elements);
+  auto lat = tension<T, Model, B>(elements);
   for (auto _ : state) {
     if constexpr (P == phase::step) lat->step();
     if constexpr (P == phase::beams) lat->beam_phase();
@@ -206,6 +207,14 @@ DBM_BENCH_PHASE(double, elastic, step)
 DBM_BENCH_PHASE(double, elastic, beams)
 DBM_BENCH_PHASE(float, full, step)
 DBM_BENCH_PHASE(float, full, beams)
+// Mixed precision: double elements, float beams (lattice::integrator<double, Model, float>).
+#define DBM_BENCH_MIXED(M, P)                                              \
+  BENCHMARK_TEMPLATE(BM_lattice, double, M, phase::P, float)              \
+      ->Name("BM_" #P "<mixed, " #M ">")                                    \
+      ->Apply(sizes_threads);
+DBM_BENCH_MIXED(full, step)
+DBM_BENCH_MIXED(full, beams)
+DBM_BENCH_MIXED(full, gather)
 #define DBM_BENCH_LOOP(T, M, L) \
   BENCHMARK_TEMPLATE(BM_beam_loop, T, M, L)->Name("BM_beam_loop<" #T ", " #M ", " #L ">")->Apply(sizes_one_thread);
 DBM_BENCH_LOOP(double, full, fused)

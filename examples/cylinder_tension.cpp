@@ -4,14 +4,15 @@
 //   cylinder_tension [--speed V] [--E-mu PA] [--r-mu R] [--Gf J/m2] [--eps-e E] [--alpha A]
 //                    [--dt-ratio R] [--damping C] [--max-strain S] [--checkpoint-every K]
 //                    [--restart FILE] [--lattice voronoi|packed] [lattice options] [--effects E]
-//                    [--protected-ends L] [common options]
+//                    [--protected-ends L] [--precision double|mixed|float] [common options]
 //
 // Set-up and measurements: include/dbm/verify/cylinder_test.hpp (free ends moving at
 // +-V/2); the lattice options (examples/common/cylinder_cli.hpp, docs/lattice.md):
 // --lattice packed for the packed-sphere lattice, --drop-faces THETA (no beam on
 // the faces below THETA x the mean face), --energy-scaling; --effects drops one of
 // the model's effects (docs/accuracy-cost.md); --protected-ends L makes the end
-// layers non-damageable (F_D ramp, cylinder_test_options::protected_ends). The
+// layers non-damageable (F_D ramp, cylinder_test_options::protected_ends); --precision
+// mixed runs the beams in float with the elements in double (docs/accuracy-cost.md). The
 // curve has the mid-length extensometer's strain beside the imposed one.  The run stops when
 // the stress has fallen below 1% of its peak past twice the peak strain (or at
 // --max-strain).  Writes DIR/stress_strain.csv,
@@ -28,7 +29,7 @@
 
 namespace {
 
-template <class Model, class T = double>
+template <class Model, class T = double, class B = T>
 int run(const dbm::examples::common_options& opt, dbm::examples::cylinder_test_options o,
         const dbm::examples::lattice_cli_options& l, const std::string& effects = "all") {
   namespace ex = dbm::examples;
@@ -47,7 +48,7 @@ int run(const dbm::examples::common_options& opt, dbm::examples::cylinder_test_o
                 s.drop_faces * s.mean_face);
   std::printf("E_mu = %.4g Pa, r_mu = %.4g, nu_mu = %.3g; G_f,I = %g J/m^2, eps_e,I = %g, alpha = %g; "
               "speed %g m/s\n", o.E_mu, o.r_mu, o.nu_mu, o.G_f, o.eps_e, o.alpha, o.speed);
-  const auto r = ex::run_cylinder_test<Model, ex::file_observer&, T>(o, s, files);
+  const auto r = ex::run_cylinder_test<Model, ex::file_observer&, T, B>(o, s, files);
   files.flush();
   std::printf("%d beams raised to the snap-back bound; dt = %.4g s (%g dt_crit)\n", r.raised_beams, r.dt,
               o.dt_ratio);
@@ -64,6 +65,7 @@ int run(const dbm::examples::common_options& opt, dbm::examples::cylinder_test_o
   ex::set_cylinder_summary(sum, o, r);
   ex::set_lattice_summary(sum, s);
   sum.set("failed", r.completed).set("damping", o.damping).set("effects", effects);
+  sum.set("precision", std::is_same_v<T, B> ? (sizeof(T) == 4 ? "float" : "double") : "mixed");
   std::printf("wrote %s/stress_strain.csv and %s\n", opt.out.c_str(), sum.write(opt.out).c_str());
   return r.completed ? 0 : 2;
 }
@@ -86,8 +88,10 @@ int main(int argc, char** argv) {
   std::string rule = "second_order", precision = "double";
   app.add_option("--rule", rule, "curvilinear rule: second_order (default), gl2, gl3, gl5")
       ->check(CLI::IsMember({"second_order", "gl2", "gl3", "gl5"}));
-  app.add_option("--precision", precision, "scalar type of the lattice: double (default) or float")
-      ->check(CLI::IsMember({"double", "float"}));
+  app.add_option("--precision", precision,
+                 "scalar types: double (default), float (everywhere), or mixed (elements, their "
+                 "velocities and the load sums in double, the beams in float; docs/accuracy-cost.md)")
+      ->check(CLI::IsMember({"double", "float", "mixed"}));
   std::string effects = "all";
   dbm::examples::add_effects_option(app, effects);
   dbm::examples::add_friction_option(app, o.friction);
@@ -117,7 +121,10 @@ int main(int argc, char** argv) {
     }
     if (rule != "second_order" || precision != "double") {
       if (o.damping > 0) throw dbm::parameter_error("damping", o.damping, "0 with --rule or --precision");
+      if (precision != "double" && rule != "second_order")
+        throw dbm::parameter_error("precision", 0.0, "double with --rule (one knob at a time)");
       if (precision == "float") return run<dbm::model<>, float>(opt, o, lattice);
+      if (precision == "mixed") return run<dbm::model<>, double, float>(opt, o, lattice);
       if (rule == "gl2") return run<dbm::model<fx::all, cv::gauss_legendre<2>>>(opt, o, lattice);
       if (rule == "gl3") return run<dbm::model<fx::all, cv::gauss_legendre<3>>>(opt, o, lattice);
       return run<dbm::model<fx::all, cv::gauss_legendre<5>>>(opt, o, lattice);

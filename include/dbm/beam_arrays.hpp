@@ -361,11 +361,12 @@ void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const e
 
 /// update_beams over packed arrays: position x, y, z of each element (3 values
 /// per element), orientation x, y, z, w of each element's unit quaternion
-/// (Eigen's coefficient order, 4 values per element).
-template <class Model = model<>, class Loop = default_loop, class T>
-void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const T* position,
-                  const T* orientation, beam_load_arrays<T>& out) {
-  detail::update_beams_over<Model, Loop, true>(b, begin, end, element_arrays<T>{position, orientation}, out);
+/// (Eigen's coefficient order, 4 values per element), in P, the beams' T or
+/// wider (element_arrays: the chord formed in P).
+template <class Model = model<>, class Loop = default_loop, class T, class P>
+void update_beams(beam_arrays<T>& b, std::size_t begin, std::size_t end, const P* position,
+                  const P* orientation, beam_load_arrays<T>& out) {
+  detail::update_beams_over<Model, Loop, true>(b, begin, end, element_arrays<P>{position, orientation}, out);
 }
 
 }  // namespace dbm

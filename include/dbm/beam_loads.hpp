@@ -58,19 +58,20 @@ element_ends make_element_ends(const beam_arrays<T>& b, int n_elements) {
   return make_element_ends(b.i.data(), b.j.data(), b.size(), n_elements);
 }
 
-/// The summed beam force F and moment M on element e, in its ends' fixed order.
-template <class T>
-DBM_INLINE void element_loads(const element_ends& ends, int e, const beam_load_arrays<T>& loads, T F[3],
-                              T M[3]) {
-  F[0] = F[1] = F[2] = M[0] = M[1] = M[2] = T(0);
+/// The summed beam force F and moment M on element e, in its ends' fixed
+/// order, summed in A (the loads' T or wider: float beams, double sums).
+template <class T, class A>
+DBM_INLINE void element_loads(const element_ends& ends, int e, const beam_load_arrays<T>& loads, A F[3],
+                              A M[3]) {
+  F[0] = F[1] = F[2] = M[0] = M[1] = M[2] = A(0);
   for (int k = ends.offset[std::size_t(e)]; k < ends.offset[std::size_t(e) + 1]; ++k) {
     const std::size_t b = std::size_t(ends.ends[std::size_t(k)] >> 1);
     const bool second = (ends.ends[std::size_t(k)] & 1) != 0;
-    const T s = second ? T(-1) : T(1);  // the force on element 2 is minus that on 1
-    F[0] += s * loads.fx[b], F[1] += s * loads.fy[b], F[2] += s * loads.fz[b];
-    M[0] += second ? loads.m2x[b] : loads.m1x[b];
-    M[1] += second ? loads.m2y[b] : loads.m1y[b];
-    M[2] += second ? loads.m2z[b] : loads.m1z[b];
+    const A s = second ? A(-1) : A(1);  // the force on element 2 is minus that on 1
+    F[0] += s * A(loads.fx[b]), F[1] += s * A(loads.fy[b]), F[2] += s * A(loads.fz[b]);
+    M[0] += A(second ? loads.m2x[b] : loads.m1x[b]);
+    M[1] += A(second ? loads.m2y[b] : loads.m1y[b]);
+    M[2] += A(second ? loads.m2z[b] : loads.m1z[b]);
   }
 }
 

@@ -164,6 +164,63 @@ TEST_CASE_TEMPLATE("update_beams and update_beam give the same bits along histor
   compare_all_bits<T>();
 }
 
+// Float beams on double element states (the mixed precision of
+// lattice::integrator<double, Model, float>): the packed overload over double
+// arrays, element_arrays<double> with run-time strides, and update_beam on the
+// chord formed in double and rounded to float once (element 1 at the origin)
+// give the same bits, in both loop shapes, along histories to rupture.
+template <class Loop>
+void compare_float_beams_on_double_states() {
+  const history<double> h(64, 9);
+  const auto params = dbm::make_damage_parameters(50.0f, 8e-5f, 8.0f);
+  auto rounded = [](const dbm::element_state<double>& a, const dbm::element_state<double>& b) {
+    return std::pair{dbm::element_state<float>{V<float>::Zero(), a.orientation.cast<float>()},
+                     dbm::element_state<float>{(b.position - a.position).cast<float>(), b.orientation.cast<float>()}};
+  };
+  std::vector<dbm::damaging_beam<float>> ref;
+  for (std::size_t k = 0; k < h.beams.size(); ++k) {
+    const auto [a, b] = rounded(h.start[2 * k], h.start[2 * k + 1]);
+    ref.push_back(dbm::make_damaging_beam(int(2 * k), int(2 * k + 1), a, b, 189.5e9f, 0.3f, 1.08e-3f, 9.5e-6f, params));
+  }
+  dbm::beam_arrays<float> packed, strided;
+  for (const auto& b : ref) packed.push_back(b), strided.push_back(b);
+  dbm::beam_load_arrays<float> out_p, out_s;
+  out_p.resize(packed.size()), out_s.resize(strided.size());
+  std::vector<dbm::element_state<double>> e = h.start;
+  std::vector<double> pos, quat;
+  long mismatches = 0;
+  int damaged = 0;
+  for (int step = 0; step < 24; ++step) {
+    h.advance(e);
+    flatten(e, pos, quat);
+    dbm::update_beams<dbm::model<>, Loop>(packed, 0, packed.size(), pos.data(), quat.data(), out_p);
+    dbm::update_beams<dbm::model<>, Loop>(strided, 0, strided.size(),
+                                          dbm::element_arrays<double>{pos.data(), quat.data()}, out_s);
+    for (std::size_t k = 0; k < ref.size(); ++k) {
+      const auto [a, b] = rounded(e[2 * k], e[2 * k + 1]);
+      const auto r = dbm::update_beam<dbm::model<>>(ref[k], a, b);
+      const float want[] = {r.loads.force_1.x(),  r.loads.force_1.y(),  r.loads.force_1.z(),
+                            r.loads.moment_1.x(), r.loads.moment_1.y(), r.loads.moment_1.z(),
+                            r.loads.moment_2.x(), r.loads.moment_2.y(), r.loads.moment_2.z(),
+                            ref[k].damage.one_minus_D};
+      for (const auto* o : {&out_p, &out_s}) {
+        const auto& arr = o == &out_p ? packed : strided;
+        const float got[] = {o->fx[k], o->fy[k], o->fz[k], o->m1x[k], o->m1y[k], o->m1z[k],
+                             o->m2x[k], o->m2y[k], o->m2z[k], arr.one_minus_D[k]};
+        for (int c = 0; c < 10; ++c) mismatches += !same_bits(got[c], want[c]);
+      }
+    }
+  }
+  for (const auto& b : ref) damaged += b.damage.one_minus_D < 1.0f;
+  CHECK(mismatches == 0);
+  CHECK(damaged > 8);  // the histories reached the damage law
+}
+
+TEST_CASE("float beams on double element states: packed, strided and one-beam entry points agree bit for bit") {
+  compare_float_beams_on_double_states<dbm::fused_loop>();
+  compare_float_beams_on_double_states<dbm::staged_loop<16>>();
+}
+
 // The frame's special cases: twists beyond 90 degrees, tilts past the slope cap
 // and end axes pointing backwards; beams flagged broken under every model,
 // with and without damage (without effect::damage the state is not read: an

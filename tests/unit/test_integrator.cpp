@@ -120,10 +120,10 @@ TEST_CASE("dt_crit is a safe bound: stable at 0.95 dt_crit") {
   MESSAGE("dt_crit = " << lat.dt_crit() << " s");
 }
 
-template <class T>
+template <class T, class B = T>
 dbm::lattice::energies tension_to_rupture(double dt_ratio, double* peak = nullptr) {
   const dbm_test::grid_lattice g(3, 3, 6);
-  dbm::lattice::integrator<T> lat(g, concrete(), dt_ratio);
+  dbm::lattice::integrator<T, dbm::model<>, B> lat(g, concrete(), dt_ratio);
   const auto [bottom, top] = tension(lat, g, 2.0);  // 2 m/s: breaks in ~1000 steps
   double p = 0;
   while (lat.broken_count() < 9 && lat.steps() < 200000) {
@@ -204,6 +204,31 @@ TEST_CASE_TEMPLATE("the supports' work: reactions times imposed motion, balance 
   // energy is evaluated from float positions, whose rounding (6e-8 of 5 cm) is
   // a few percent of the elongations here: not a test of the scheme.
   if (!is_float) CHECK(e_max <= 1e-6 * W_max);
+}
+
+TEST_CASE("mixed precision (double elements, float beams): the balance holds, close to double") {
+  // integrator<double, Model, float>: the chord formed in double and rounded
+  // to float once, the kernel in float, the loads summed in double.  Float
+  // everywhere integrates positions in float (a step's drift of 1e-9 m is
+  // below the rounding of a 5 cm coordinate); here only the kernel rounds.
+  double peak_d = 0, peak_m = 0, peak_f = 0;
+  const auto d = tension_to_rupture<double>(0.1, &peak_d);
+  const auto m = tension_to_rupture<double, float>(0.1, &peak_m);
+  const auto f = tension_to_rupture<float>(0.1, &peak_f);
+  CAPTURE(peak_d);
+  CAPTURE(peak_m);
+  CAPTURE(peak_f);
+  CAPTURE(m.balance() / m.external_work);
+  CAPTURE(d.dissipated);
+  CAPTURE(m.dissipated);
+  CAPTURE(f.dissipated);
+  CHECK(std::abs(m.balance()) <= 1.5e-2 * m.external_work);
+  // Measured: peak 1.7e-5 and dissipation 1.1e-5 from double's; float
+  // everywhere 1.3e-3 and 2.3e-4, outside both bounds.
+  CHECK(std::abs(peak_m - peak_d) <= 1e-4 * peak_d);
+  CHECK(std::abs(m.dissipated - d.dissipated) <= 1e-4 * d.dissipated);
+  CHECK(std::abs(peak_f - peak_d) > 1e-4 * peak_d);
+  CHECK(m.dissipated != d.dissipated);  // the beams did run in float
 }
 
 TEST_CASE("the energy residual of a damaging run is first order in dt") {
@@ -385,17 +410,27 @@ void spit(const std::string& p, const std::string& s) {
 }
 }  // namespace
 
-TEST_CASE_TEMPLATE("restart from a checkpoint is bit-identical to the uninterrupted run", T, float,
-                   double) {
+// The elements' and the beams' scalar types of an integrator.
+template <class T, class B = T>
+struct precision {
+  using elements = T;
+  using beams = B;
+};
+
+TEST_CASE_TEMPLATE("restart from a checkpoint is bit-identical to the uninterrupted run", P, precision<float>,
+                   precision<double>, precision<double, float>) {
+  using T = typename P::elements;
+  using B = typename P::beams;
+  using lattice = dbm::lattice::integrator<T, dbm::model<>, B>;
   const dbm_test::grid_lattice g(3, 3, 6);
   const std::string path = temp_path("restart.ckpt");
-  dbm::lattice::integrator<T> a(g, concrete());
+  lattice a(g, concrete());
   tension(a, g, 2.0);
   a.run(600);
   a.save_checkpoint(path);
   CHECK_FALSE(std::filesystem::exists(path + ".tmp"));
   a.run(500);
-  dbm::lattice::integrator<T> b(g, concrete());
+  lattice b(g, concrete());
   tension(b, g, 2.0);
   b.load_checkpoint(path);
   CHECK(b.steps() == 600);
@@ -411,7 +446,7 @@ TEST_CASE_TEMPLATE("restart from a checkpoint is bit-identical to the uninterrup
   for (int k = 0; k < a.beam_count(); ++k) {
     REQUIRE(a.beams()[k].damage.one_minus_D == b.beams()[k].damage.one_minus_D);
     REQUIRE(a.beams()[k].dissipated_I == b.beams()[k].dissipated_I);
-    damaged += a.beams()[k].damage.one_minus_D < T(1);
+    damaged += a.beams()[k].damage.one_minus_D < B(1);
   }
   CHECK(damaged > 0);
   CHECK(a.energy().external_work == b.energy().external_work);
@@ -459,6 +494,16 @@ TEST_CASE("checkpoints of another version, lattice, or a damaged file are refuse
   dbm::lattice::integrator<float> f(g, concrete());
   tension(f, g, 2.0);
   CHECK_THROWS_AS(f.load_checkpoint(path), std::runtime_error);
+  // Nor does a mixed one (double elements, float beams), and a double lattice
+  // refuses the mixed one's, naming its beams' scalar.
+  dbm::lattice::integrator<double, dbm::model<>, float> mixed(g, concrete());
+  tension(mixed, g, 2.0);
+  CHECK_THROWS_WITH_AS(mixed.load_checkpoint(path), doctest::Contains("8-byte scalars)"), std::runtime_error);
+  const std::string mixed_path = temp_path("refuse_mixed.ckpt");
+  mixed.save_checkpoint(mixed_path);
+  CHECK_THROWS_WITH_AS(a.load_checkpoint(mixed_path), doctest::Contains("8-byte scalars, 4-byte beams"),
+                       std::runtime_error);
+  std::filesystem::remove(mixed_path);
   std::filesystem::remove(path);
   std::filesystem::remove(bad);
 }

@@ -42,6 +42,7 @@
 #include <sstream>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -128,10 +129,19 @@ using vec3 = Eigen::Matrix<T, 3, 1>;
 
 /// The lattice and its integrator.  Model: the compile-time effects
 /// (dbm::model<Effects, Rule>; effect::damping and effect::planar act here).
-template <class T, class Model = model<>>
+/// T: the scalar of the elements (positions, orientations, velocities, the
+/// gathered loads) and of the energy accounts; B: the beams' (their
+/// constants, state, kernel and per-beam loads), T by default.  integrator<
+/// double, Model, float> is the mixed precision of docs/accuracy-cost.md: each
+/// beam's chord is formed in double and rounded to float once, the kernel runs
+/// in float, and the loads are summed per element in double.
+template <class T, class Model = model<>, class B = T>
 class integrator {
+  static_assert(sizeof(B) <= sizeof(T), "integrator: the beams' scalar B is wider than the elements' T");
+
 public:
   using scalar = T;
+  using beam_scalar = B;
   using model_type = Model;
 
   /// Builds elements and beams from a specimen (anything with position, mass,
@@ -174,8 +184,8 @@ public:
       inv_mass_[i] = T(1) / mass_[i];
       inv_inertia_[i] = T(1) / inertia_[i];
     }
-    const auto params = make_damage_parameters(T(m.damage.G_f_I), T(m.damage.eps_e_I),
-                                               T(m.damage.alpha));
+    const auto params = make_damage_parameters(B(m.damage.G_f_I), B(m.damage.eps_e_I),
+                                               B(m.damage.alpha));
     beams_.reserve(s.beams.size());
     std::vector<int> degree(n, 0);
     const beam_damage material_default{m.damage, 1.0};
@@ -183,7 +193,7 @@ public:
       if (b.i < 0 || b.j < 0 || b.i >= n || b.j >= n || b.i == b.j)
         throw parameter_error("beam element index", double(b.i == b.j ? b.i : std::max(b.i, b.j)),
                               "distinct indices in [0, " + std::to_string(n - 1) + "]");
-      damage_parameters<T> p = params;
+      damage_parameters<B> p = params;
       double factor = 1;
       if (per_beam) {
         const int k = beam_count();
@@ -194,21 +204,22 @@ public:
         if (own.factor != 1.0 && !Model::damage_factor)
           throw parameter_error(who + "damage factor F_D", own.factor,
                                 "1 (the model has no effect::damage_factor, which would ignore it)");
-        p = make_damage_parameters(T(own.damage.G_f_I), T(own.damage.eps_e_I), T(own.damage.alpha));
+        p = make_damage_parameters(B(own.damage.G_f_I), B(own.damage.eps_e_I), B(own.damage.alpha));
         factor = own.factor;
       }
       if (m.snap_back == snap_back_policy::raise_energy) {
-        const beam_section<T> sec{T((s.position[b.j] - s.position[b.i]).norm()), T(b.radius),
-                                  T(m.E0), T(m.nu), T(b.A_voronoi)};
+        const beam_section<B> sec{B((s.position[b.j] - s.position[b.i]).norm()), B(b.radius),
+                                  B(m.E0), B(m.nu), B(b.A_voronoi)};
         const double G_min = minimum_fracture_energy(sec, p, m.shear_form);
         if (!(double(p.G_f_I) > G_min)) {
-          p.G_f_I = T(1.01 * G_min);
+          p.G_f_I = B(1.01 * G_min);
           ++raised_beams_;
         }
       }
-      beams_.push_back(make_damaging_beam(b.i, b.j, state(b.i), state(b.j), T(m.E0), T(m.nu),
-                                          T(b.radius), T(b.A_voronoi), p, m.shear_form));
-      beams_.back().damage_factor = T(factor);
+      const auto e = pair_states(b.i, b.j);
+      beams_.push_back(make_damaging_beam(b.i, b.j, e.first, e.second, B(m.E0), B(m.nu),
+                                          B(b.radius), B(b.A_voronoi), p, m.shear_form));
+      beams_.back().damage_factor = B(factor);
       set_friction_coefficient(beams_.back(), m.friction);
       ++degree[b.i];
       ++degree[b.j];
@@ -333,7 +344,7 @@ public:
   void save_checkpoint(const std::string& path, const checkpoint_writer& extension = {}) const {
     sync_beams();
     checkpoint::writer w;
-    w.value(std::uint32_t(sizeof(T)));
+    w.value(scalar_tag());
     w.value(std::uint64_t(element_count()));
     w.value(std::uint64_t(beam_count()));
     w.value(std::uint64_t(group_count()));
@@ -348,8 +359,8 @@ public:
     for (const auto& q : orientation_) w.raw(q.coeffs().data(), 4 * sizeof(T));
     // Each beam's state, field by field of the kernel's field list (beam_kernel.hpp).
     for (std::size_t k = 0; k < beams_.size(); ++k) {
-      const beam_state<T> st = arrays_.state(k);
-      for_each_field(st, [&](const char*, const T& v) { w.value(v); });
+      const beam_state<B> st = arrays_.state(k);
+      for_each_field(st, [&](const char*, const B& v) { w.value(v); });
     }
     for (const auto& g : groups_) {
       w.raw(g.current.data(), sizeof g.current);
@@ -383,11 +394,12 @@ public:
     const auto scalar_size = r.value<std::uint32_t>();
     const auto ne = r.value<std::uint64_t>(), nb = r.value<std::uint64_t>(), ng = r.value<std::uint64_t>(),
                fp = r.value<std::uint64_t>();
-    if (payload.size() < own + 8 || scalar_size != sizeof(T) || ne != std::uint64_t(element_count()) ||
+    if (payload.size() < own + 8 || scalar_size != scalar_tag() || ne != std::uint64_t(element_count()) ||
         nb != std::uint64_t(beam_count()) || ng != std::uint64_t(group_count()) || fp != fingerprint())
       throw dbm::io_error(about + "is of another lattice, scalar type, time step or group set (" +
                           std::to_string(ne) + " elements, " + std::to_string(nb) + " beams, " +
-                          std::to_string(ng) + " groups, " + std::to_string(scalar_size) + "-byte scalars)");
+                          std::to_string(ng) + " groups, " + std::to_string(scalar_size % 256) + "-byte scalars" +
+                          (scalar_size >= 256 ? ", " + std::to_string(scalar_size / 256) + "-byte beams" : "") + ")");
     checkpoint::reader tail{payload, own};
     const auto ext_size = tail.value<std::uint64_t>();
     if (ext_size != payload.size() - own - 8)
@@ -414,8 +426,8 @@ public:
     for (auto& q : orientation_) r.raw(q.coeffs().data(), 4 * sizeof(T));
     // Every beam's state is overwritten in both copies: nothing to synchronise.
     for (std::size_t k = 0; k < beams_.size(); ++k) {
-      beam_state<T> st;
-      for_each_field(st, [&](const char*, T& v) { v = r.value<T>(); });
+      beam_state<B> st;
+      for_each_field(st, [&](const char*, B& v) { v = r.value<B>(); });
       arrays_.set_state(k, st);
       set_kernel_state(beams_[k], st);
     }
@@ -474,7 +486,8 @@ public:
                     double(inertia_[i]) * omega_[i].template cast<double>().squaredNorm());
     for (int b = 0; b < nb; ++b) {
       const auto& beam = beams_[b];
-      el += double(stored_energy<Model>(beam, state(beam.bond.i), state(beam.bond.j)));
+      const auto st = pair_states(beam.bond.i, beam.bond.j);
+      el += double(stored_energy<Model>(beam, st.first, st.second));
       dis_I += double(beam.dissipated_I);
       dis_II += double(beam.dissipated_II);
       fric += double(beam.dissipated_friction);
@@ -505,7 +518,7 @@ public:
   /// (beam_arrays, beam_load_arrays), the set-up copy (damaging_beam) and the two
   /// gather entries.
   static constexpr std::size_t bytes_per_beam() {
-    return step_bytes_per_beam() + sizeof(damaging_beam<T>);
+    return step_bytes_per_beam() + sizeof(damaging_beam<B>);
   }
   /// The part of bytes_per_beam() a step reads and writes: state, constants,
   /// outputs and gather entries (the set-up copy is not touched by a step, nor
@@ -513,10 +526,10 @@ public:
   /// state without the default closure, nor friction's constants and state
   /// without effect::friction).
   static constexpr std::size_t step_bytes_per_beam() {
-    return beam_arrays<T>::bytes_per_beam() - (Model::damage_factor ? 0 : sizeof(T)) -
-           (Model::onset_closure ? 0 : beam_state<T>::onset_count * sizeof(T)) -
-           (Model::friction ? 0 : (1 + beam_state<T>::friction_count) * sizeof(T)) +
-           beam_load_arrays<T>::bytes_per_beam() + 2 * sizeof(int);
+    return beam_arrays<B>::bytes_per_beam() - (Model::damage_factor ? 0 : sizeof(B)) -
+           (Model::onset_closure ? 0 : beam_state<B>::onset_count * sizeof(B)) -
+           (Model::friction ? 0 : (1 + beam_state<B>::friction_count) * sizeof(B)) +
+           beam_load_arrays<B>::bytes_per_beam() + 2 * sizeof(int);
   }
   /// Memory of the per-element data, bytes per element: position, velocity,
   /// angular velocity, force, torque, orientation, mass, inertia and their
@@ -541,7 +554,7 @@ public:
   int raised_beams() const { return raised_beams_; }
   int broken_count() const {
     int k = 0;
-    for (T b : arrays_.broken) k += b != T(0);
+    for (B b : arrays_.broken) k += b != B(0);
     return k;
   }
 
@@ -564,10 +577,11 @@ public:
     for (int first = 0; first < nb; first += block, ++blocks) {
       bool all = true;
       for (int k = first; k < std::min(nb, first + block) && all; ++k) {
-        damaging_beam<T> copy = beams_[std::size_t(k)];
-        all = copy.damage.one_minus_D == T(1) && !copy.damage.broken;
+        damaging_beam<B> copy = beams_[std::size_t(k)];
+        all = copy.damage.one_minus_D == B(1) && !copy.damage.broken;
         if (!all) break;  // damaged: no need for its opening
-        const auto r = update_beam<Model>(copy, state(copy.bond.i), state(copy.bond.j));
+        const auto st = pair_states(copy.bond.i, copy.bond.j);
+        const auto r = update_beam<Model>(copy, st.first, st.second);
         all = double(r.mixed.opening) <= fraction * double(r.mixed.elastic_limit);
       }
       elastic += all;
@@ -577,7 +591,7 @@ public:
 
   /// The beams with their current damage state (copied from the arrays the
   /// step works on when they changed since the last call).
-  const std::vector<damaging_beam<T>>& beams() const {
+  const std::vector<damaging_beam<B>>& beams() const {
     sync_beams();
     return beams_;
   }
@@ -625,7 +639,19 @@ private:
     int element, d, group;
   };
 
-  element_state<T> state(int i) const { return {position_[i], orientation_[i]}; }
+  /// The element states of the pair (i, j) as the beams read them, in B:
+  /// element i at the origin and j at the chord x_j - x_i formed in T and
+  /// rounded to B once, as update_beams forms it (element_arrays; the kernel
+  /// reads only the chord).  With B = T the same bits as the states themselves.
+  std::pair<element_state<B>, element_state<B>> pair_states(int i, int j) const {
+    return {element_state<B>{Eigen::Matrix<B, 3, 1>::Zero(), orientation_[i].template cast<B>()},
+            element_state<B>{(position_[j] - position_[i]).template cast<B>(), orientation_[j].template cast<B>()}};
+  }
+  /// The checkpoint's scalar field: sizeof(T), plus 256 sizeof(B) when the
+  /// beams' scalar differs (files of integrator<T> keep their format).
+  static constexpr std::uint32_t scalar_tag() {
+    return std::uint32_t(sizeof(T) + (std::is_same_v<B, T> ? 0 : 256 * sizeof(B)));
+  }
 
   void check_group(int g) const {
     if (g < 0 || g >= group_count())
@@ -744,7 +770,7 @@ public:
     bool finite = true;
 #pragma omp parallel for schedule(static) reduction(&& : finite) if (n >= parallel_threshold_)
     for (int i = 0; i < n; ++i) {
-      T F[3], M[3];
+      T F[3], M[3];  // the beams' loads (B) summed in T
       element_loads(ends_, i, out_, F, M);
       force_[i] = vec3<T>(F[0], F[1], F[2]);
       torque_[i] = vec3<T>(M[0], M[1], M[2]);
@@ -784,8 +810,9 @@ private:
     for (int k = 0; k < nb; ++k) {
       const double dD = double(omd_before_[std::size_t(k)]) - double(arrays_.one_minus_D[std::size_t(k)]);
       if (!(dD > 0)) continue;
-      damaging_beam<T> copy = beams_[std::size_t(k)];  // its constants; the state is not read for these
-      const auto r = update_beam<Model>(copy, state(copy.bond.i), state(copy.bond.j));
+      damaging_beam<B> copy = beams_[std::size_t(k)];  // its constants; the state is not read for these
+      const auto st = pair_states(copy.bond.i, copy.bond.j);
+      const auto r = update_beam<Model>(copy, st.first, st.second);
       const double axial = double(r.undamaged_energy.axial), bending = double(r.undamaged_energy.bending),
                    torsion = double(r.undamaged_energy.torsion), G = double(r.mixed.fracture_energy);
       split_.axial += dD * axial;
@@ -823,7 +850,7 @@ private:
     int beam = -1;
     for (int k = ends_.offset[e]; k < ends_.offset[e + 1] && beam < 0; ++k) {
       const int b = ends_.ends[k] >> 1;
-      const vec3<T> f(out_.fx[b], out_.fy[b], out_.fz[b]), m1(out_.m1x[b], out_.m1y[b], out_.m1z[b]),
+      const vec3<B> f(out_.fx[b], out_.fy[b], out_.fz[b]), m1(out_.m1x[b], out_.m1y[b], out_.m1z[b]),
           m2(out_.m2x[b], out_.m2y[b], out_.m2z[b]);
       if (!(f.allFinite() && m1.allFinite() && m2.allFinite())) beam = b;
     }
@@ -843,7 +870,7 @@ private:
 
   std::size_t payload_size() const {
     const std::size_t n = std::size_t(element_count()), nb = std::size_t(beam_count());
-    return 4 + 4 * 8 + 8 + 4 * 8 + 1 + 5 * 8 + n * (15 + 4) * sizeof(T) + nb * beam_state<T>::count * sizeof(T) +
+    return 4 + 4 * 8 + 8 + 4 * 8 + 1 + 5 * 8 + n * (15 + 4) * sizeof(T) + nb * beam_state<B>::count * sizeof(B) +
            std::size_t(group_count()) * 12 * sizeof(double);
   }
   /// The lattice a checkpoint belongs to: topology, rest geometry, moduli, masses, dt.
@@ -854,8 +881,8 @@ private:
     // Every beam's indices and every constant of the kernel's field list.
     for (const auto& x : beams_) {
       w.value(x.bond.i), w.value(x.bond.j);
-      const beam_constants<T> c = kernel_constants(x);
-      for_each_field(c, [&](const char*, const T& v) { w.value(v); });
+      const beam_constants<B> c = kernel_constants(x);
+      for_each_field(c, [&](const char*, const B& v) { w.value(v); });
     }
     return checkpoint::checksum(w.bytes.data(), w.bytes.size());
   }
@@ -865,10 +892,10 @@ private:
   std::vector<T> mass_, inertia_, inv_mass_, inv_inertia_;
   // Set-up data of every beam (rest geometry, constants) and, synchronised on
   // demand (sync_beams), its damage state; the step works on arrays_.
-  mutable std::vector<damaging_beam<T>> beams_;
-  beam_arrays<T> arrays_;
+  mutable std::vector<damaging_beam<B>> beams_;
+  beam_arrays<B> arrays_;
   mutable bool beams_stale_ = false;
-  beam_load_arrays<T> out_;
+  beam_load_arrays<B> out_;
   element_ends ends_;  ///< per element, its beam ends in a fixed order (the gather's)
   std::vector<group> groups_;
   std::vector<prescribed_dof> prescribed_;
@@ -882,7 +909,7 @@ private:
   int parallel_threshold_ = 2048;
   int raised_beams_ = 0;
   energies::split split_;        ///< set_dissipation_split's booking
-  std::vector<T> omd_before_;     ///< 1 - D before the beam loop, while the split is on
+  std::vector<B> omd_before_;     ///< 1 - D before the beam loop, while the split is on
 };
 
 }  // namespace lattice

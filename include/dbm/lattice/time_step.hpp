@@ -19,8 +19,8 @@ namespace lattice {
 /// Velocity Verlet is stable for dt < dt_crit.  With closure a contact pair
 /// can be as stiff as E0 A_voronoi / L0, which then replaces E0 A.  Computed
 /// in double for any scalar T of the lattice.
-template <class T>
-double critical_time_step(const std::vector<damaging_beam<T>>& beams, const std::vector<T>& mass,
+template <class B, class T>
+double critical_time_step(const std::vector<damaging_beam<B>>& beams, const std::vector<T>& mass,
                           const std::vector<T>& inertia, double E0, double nu, bool closure) {
   const std::size_t n = mass.size();
   std::vector<double> row_t(n, 0.0), row_r(n, 0.0);

@@ -373,8 +373,9 @@ inline lattice::specimen build_cylinder(const cylinder_test_options& o) {
 /// Runs one test on the lattice of specimen s (built from o by build_cylinder).
 /// Beams whose damage law would snap back get the smallest admissible fracture
 /// energy plus 1% (snap_back_policy::raise_energy; counted in raised_beams).
-/// T: the integrator's scalar type (double; float for the accuracy-cost study).
-template <class Model, class Observer = no_observer, class T = double>
+/// T: the integrator's scalar type (double; float for the accuracy-cost study);
+/// B: the beams' (T; float with double elements: the mixed precision).
+template <class Model, class Observer = no_observer, class T = double, class B = T>
 cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lattice::specimen& s,
                                        Observer&& obs = Observer{}) {
   namespace lt = dbm::lattice;
@@ -401,7 +402,7 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
     return own;
   };
   const bool own_beams = o.protected_ends > 0 || s.fracture_energy != lt::energy_scaling::eq8;
-  lt::integrator<T, Model> lat(s, m, o.dt_ratio, own_beams ? per_beam : lt::beam_damage_map{});
+  lt::integrator<T, Model, B> lat(s, m, o.dt_ratio, own_beams ? per_beam : lt::beam_damage_map{});
   if constexpr (Model::damping) lat.set_damping(o.damping);
   else if (o.damping > 0) throw parameter_error("damping", o.damping, "0 (the model has no effect::damping)");
   lat.set_dissipation_split(o.dissipation_split);
