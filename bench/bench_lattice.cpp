@@ -2,7 +2,9 @@
 // phases: the beam loop, the gather, the element update; 1 and 2 threads;
 // double, float and mixed (double elements, float beams); the full DBM model, its energy-conjugate variant, with friction, and elastic beams; and,
 // beside the elastic beam loop, a plain hand-written elastic loop over the
-// same arrays (what the effects switched off must not cost more than).  Counters: ns_per_beam and
+// same arrays (what the effects switched off must not cost more than); and
+// BM_skip: the loop shapes, the run-time skip of the damage stage among them
+// (staged_loop<B, W>), on states along a tension run.  Counters: ns_per_beam and
 // ns_per_element, real time per step divided by the beam or element count.
 #include <dbm/lattice.hpp>
 #include <dbm/lattice/specimen.hpp>
@@ -181,6 +183,86 @@ using staged_64 = dbm::staged_loop<64>;
 using staged_256 = dbm::staged_loop<256>;
 using staged_512 = dbm::staged_loop<512>;
 
+// States along a tension run of the 5700-element cylinder, for the run-time
+// skip of the damage stage (staged_loop<B, W>): the element states and the
+// beams' state at a strain of 5e-5 (rising, about a third of the peak), at
+// the peak, and past it at half and a fifth of the peak.  Loaded at 25 mm/s,
+// dt 0.5 dt_crit, to reach them in a few ten thousand steps: the states, not
+// the loading speed, are what the loop's cost depends on.
+struct run_state {
+  std::vector<double> X, Q;
+  dbm::beam_arrays<double> beams;
+  double strain = 0, stress_over_peak = 0;
+};
+const std::vector<run_state>& tension_states() {
+  static std::vector<run_state> states;
+  if (!states.empty()) return states;
+  const lt::specimen& s = cylinder(5700);
+  lt::material m{100.3e9, 0.3, dbm::make_damage_parameters(50.0, 8e-5, 8.0)};
+  m.snap_back = lt::snap_back_policy::raise_energy;
+  lt::integrator<double, full> lat(s, m, 0.5);
+  std::vector<int> bottom, top;
+  for (int i = 0; i < s.element_count(); ++i) {
+    if (s.position[i].z() < s.min_distance) bottom.push_back(i);
+    else if (s.position[i].z() > 0.070 - s.min_distance) top.push_back(i);
+  }
+  const int gb = lat.add_group("bottom", bottom), gt = lat.add_group("top", top);
+  lat.impose_velocity(gb, lt::dof::z, -12.5e-3);
+  lat.impose_velocity(gt, lt::dof::z, +12.5e-3);
+  const double gauge = 0.070, area = 3.141592653589793 * 0.035 * 0.035;
+  double peak = 0;
+  auto take = [&](double strain, double stress) {
+    run_state r;
+    for (const auto& x : lat.positions()) r.X.insert(r.X.end(), x.data(), x.data() + 3);
+    for (const auto& q : lat.orientations()) r.Q.insert(r.Q.end(), q.coeffs().data(), q.coeffs().data() + 4);
+    for (const auto& b : lat.beams()) r.beams.push_back(b);
+    r.strain = strain, r.stress_over_peak = stress / peak;
+    states.push_back(std::move(r));
+  };
+  int next = 0;  // 0: 5e-5; 1: the peak; 2: half the peak falling; 3: a fifth
+  while (next < 4 && lat.steps() < 400000) {
+    lat.run(20);
+    const double strain = (lat.imposed_displacement(gt, lt::dof::z) - lat.imposed_displacement(gb, lt::dof::z)) / gauge;
+    const double stress = -lat.reaction(gb)[2] / area;
+    const bool past = stress < 0.98 * peak;  // past the peak, not a vibration below it
+    peak = std::max(peak, stress);
+    if ((next == 0 && strain >= 5e-5) || (next == 1 && past) || (next == 2 && stress <= 0.5 * peak) ||
+        (next == 3 && stress <= 0.2 * peak)) {
+      take(strain, stress);
+      ++next;
+    }
+  }
+  return states;
+}
+
+template <class Loop>
+void BM_skip(benchmark::State& state) {
+  const run_state& r = tension_states().at(std::size_t(state.range(0)));
+  dbm::beam_arrays<double> arrays = r.beams;
+  dbm::beam_load_arrays<double> out;
+  out.resize(arrays.size());
+  dbm::detail::skip_count count;
+  dbm::detail::update_beams_over<full, Loop, true>(arrays, 0, arrays.size(),
+                                                   dbm::element_arrays<double>{r.X.data(), r.Q.data()}, out, &count);
+  for (auto _ : state) {
+    dbm::update_beams<full, Loop>(arrays, 0, arrays.size(), r.X.data(), r.Q.data(), out);
+    benchmark::ClobberMemory();
+  }
+  using C = benchmark::Counter;
+  state.counters["ns_per_beam"] = C(double(arrays.size()) * double(state.iterations()) * 1e-9, C::kIsRate | C::kInvert);
+  state.counters["skipped_share"] = count.runs ? double(count.skipped) / double(count.runs) : 0.0;
+  state.counters["strain"] = r.strain;
+  state.counters["stress_over_peak"] = r.stress_over_peak;
+}
+using skip_4 = dbm::staged_loop<128, 4>;
+using skip_8 = dbm::staged_loop<128, 8>;
+using skip_16 = dbm::staged_loop<128, 16>;
+
+void run_states(benchmark::internal::Benchmark* b) {
+  for (int k = 0; k < 4; ++k) b->Args({k});
+  b->ArgNames({"state"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+}
+
 void sizes_threads(benchmark::internal::Benchmark* b) {
   for (int e : {5700, 22000})
     for (int t : {1, 2}) b->Args({e, t});
@@ -226,6 +308,12 @@ DBM_BENCH_LOOP(float, full, fused)
 DBM_BENCH_LOOP(float, full, staged)
 DBM_BENCH_LOOP(double, elastic, fused)
 DBM_BENCH_LOOP(double, elastic, staged)
+#define DBM_BENCH_SKIP(L) BENCHMARK_TEMPLATE(BM_skip, L)->Name("BM_skip<" #L ">")->Apply(run_states);
+DBM_BENCH_SKIP(fused)
+DBM_BENCH_SKIP(staged)
+DBM_BENCH_SKIP(skip_4)
+DBM_BENCH_SKIP(skip_8)
+DBM_BENCH_SKIP(skip_16)
 BENCHMARK_TEMPLATE(BM_plain_elastic_beam_loop, double)
     ->Name("BM_plain_elastic_beams<double>")
     ->Apply(sizes_one_thread);

@@ -5,7 +5,8 @@ everywhere and float everywhere: the cylinder in tension at the paper's speed
 (1.6 mm/s, seed 1, dt 0.5 dt_crit, to the strain limit), 1700 and 5700
 elements; peak, G_f, the energy balance and the wall time of each run.  Beside
 them, double with dt changed by 1e-6 of itself: the post-peak dynamics'
-sensitivity to rounding alone, the yardstick for the other columns.  Runs what
+sensitivity to rounding alone, the yardstick for the other columns; float
+everywhere at 1700 elements only.  Runs what
 is missing (a case whose summary.json exists is kept), one at a time with
 --threads N, then writes the section "Mixed precision" of docs/accuracy-cost.md
 and docs/img/mixed_precision.png.
@@ -40,13 +41,13 @@ VARIANTS = [
     ("float", "float", DT),
 ]
 LIMIT = 0.005  # made the default only if peak and G_f stay within 0.5% of double
-# Beyond 1700 elements only double and mixed: a 5700-element run to the strain
-# limit takes about 45 minutes on one core.
+# Beyond 1700 elements no float everywhere: a 5700-element run to the strain
+# limit takes about 22 minutes on one core.
 FULL_SET = 1700
 
 
 def variants(elements):
-    return VARIANTS if elements <= FULL_SET else [v for v in VARIANTS if v[0] in ("double", "mixed")]
+    return VARIANTS if elements <= FULL_SET else [v for v in VARIANTS if v[0] != "float"]
 
 
 def name(elements, label):

@@ -138,9 +138,16 @@ struct beam_load_arrays {
 /// default_loop is the one measured faster for the target's vector width
 /// (docs/performance.md).
 struct fused_loop {};
-template <std::size_t Block>
+/// Skip > 0: the damage stage is skipped, at run time, for every run of Skip
+/// consecutive beams of a block that are all undamaged, free of closure
+/// contact and far below their elastic limit (detail::far_below_elastic_limit, 3/8 of each
+/// pure-mode limit), which get detail::undamaged_open_stage instead: the same
+/// bits (tested), less work where a scene is mostly elastic; for the models of
+/// detail::skippable_damage_stage (the others run every stage).
+template <std::size_t Block, std::size_t Skip = 0>
 struct staged_loop {
   static constexpr std::size_t block = Block;
+  static constexpr std::size_t skip = Skip;
 };
 #if defined(__AVX512F__)
 using default_loop = fused_loop;
@@ -205,12 +212,18 @@ struct element_arrays {
 };
 
 namespace detail {
+/// How many runs of beams a staged_loop<B, W> skipped the damage stage of,
+/// and how many it looked at (update_beams_over's optional count).
+struct skip_count {
+  std::size_t skipped = 0, runs = 0;
+};
+
 /// update_beams' body; Packed: the layout of the packed overload as constants
 /// (3 and 4 scalars per element, x, y, z, w), which the gathers then fold in:
 /// runtime strides cost the AVX2 loop about 10% (docs/performance.md).
 template <class Model, class Loop, bool Packed, class T, class P>
 void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, const element_arrays<P>& e,
-                       beam_load_arrays<T>& out) {
+                       beam_load_arrays<T>& out, skip_count* count = nullptr) {
   DBM_ASSERT(end <= b.size() && begin <= end && out.size() >= b.size());
   static_assert(sizeof(P) >= sizeof(T), "update_beams: element states narrower than the beams' scalar");
   // Every array through a restrict pointer of its own: no store can alias a
@@ -248,6 +261,9 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
 #define DBM_DETAIL_LOAD_CONSTANT(name) c.name = p_##name[k];
 #define DBM_DETAIL_LOAD_STATE(name) s.name = p_##name[k];
 #define DBM_DETAIL_STORE_STATE(name) p_##name[k] = s.name;
+#define DBM_DETAIL_LOAD_BEAM_STATE \
+  beam_state<T> s;                 \
+  DBM_BEAM_STATE_FIELDS(DBM_DETAIL_LOAD_STATE)
   // The element states gathered by int index (base + 32-bit index: what a
   // gather instruction takes; pointer arithmetic on the index would not be one).
   // With wider element states (P) the chord is formed in P: x1 = 0, x2 = x2 - x1.
@@ -273,8 +289,7 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
     DBM_DETAIL_INDEPENDENT
     for (std::size_t k = begin; k < end; ++k) {
       DBM_DETAIL_LOAD_CONSTANTS(k);
-      beam_state<T> s;
-      DBM_BEAM_STATE_FIELDS(DBM_DETAIL_LOAD_STATE)
+      DBM_DETAIL_LOAD_BEAM_STATE;
       DBM_DETAIL_GATHER_ELEMENTS(k);
       const beam_step_result<T> r = beam_step<Model>(c, s, x1, q1, x2, q2);
       // Only what the model writes is stored (a store of an unchanged value
@@ -304,22 +319,54 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
         blk.store(i, detail::kinematics_of(c, x1, q1, x2, q2));
       }
       if constexpr (Model::damage) {
-        DBM_DETAIL_INDEPENDENT
-        for (std::size_t i = 0; i < n; ++i) {
-          const std::size_t k = first + i;
-          DBM_DETAIL_LOAD_CONSTANTS(k);
-          beam_state<T> s;
-          DBM_BEAM_STATE_FIELDS(DBM_DETAIL_LOAD_STATE)
-          beam_step_result<T> r;
-          const load_factors<T> g = detail::damage_stage<Model>(c, s, blk.load(i), r);
-          DBM_BEAM_DAMAGE_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
-          if constexpr (Model::onset_closure) {
-            DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
+        // Runs of W beams (the whole block when the loop or the model does not skip).
+        constexpr std::size_t W = detail::skippable_damage_stage<Model> ? Loop::skip : 0;
+        for (std::size_t r0 = 0; r0 < n; r0 += W > 0 ? W : n) {
+          const std::size_t r1 = W > 0 && r0 + W < n ? r0 + W : n;
+          bool skip = false;
+          if constexpr (W > 0) {
+            int far = 0;
+            DBM_DETAIL_INDEPENDENT
+            for (std::size_t i = r0; i < r1; ++i) {
+              const std::size_t k = first + i;
+              DBM_DETAIL_LOAD_CONSTANTS(k);
+              DBM_DETAIL_LOAD_BEAM_STATE;
+              far += int(detail::far_below_elastic_limit<Model>(c, s, blk.load(i)));
+            }
+            skip = far == int(r1 - r0);
+            if (count) count->skipped += skip, ++count->runs;
           }
-          blk.s_N[i] = g.s_N, blk.s_t[i] = g.s_t, blk.N_add[i] = g.N_add, blk.w_c[i] = g.w_c;
-          if constexpr (Model::friction) {
-            DBM_BEAM_FRICTION_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
-            blk.F_t_y[i] = g.F_t_y, blk.F_t_z[i] = g.F_t_z;
+          if (skip) {
+            if constexpr (W > 0) {
+              DBM_DETAIL_INDEPENDENT
+              for (std::size_t i = r0; i < r1; ++i) {
+                const std::size_t k = first + i;
+                DBM_DETAIL_LOAD_BEAM_STATE;
+                const load_factors<T> g = detail::undamaged_open_stage<Model>(s, blk.load(i));
+                if constexpr (Model::onset_closure) {
+                  DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
+                }
+                blk.s_N[i] = g.s_N, blk.s_t[i] = g.s_t, blk.N_add[i] = g.N_add, blk.w_c[i] = g.w_c;
+              }
+            }
+            continue;
+          }
+          DBM_DETAIL_INDEPENDENT
+          for (std::size_t i = r0; i < r1; ++i) {
+            const std::size_t k = first + i;
+            DBM_DETAIL_LOAD_CONSTANTS(k);
+            DBM_DETAIL_LOAD_BEAM_STATE;
+            beam_step_result<T> r;
+            const load_factors<T> g = detail::damage_stage<Model>(c, s, blk.load(i), r);
+            DBM_BEAM_DAMAGE_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
+            if constexpr (Model::onset_closure) {
+              DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
+            }
+            blk.s_N[i] = g.s_N, blk.s_t[i] = g.s_t, blk.N_add[i] = g.N_add, blk.w_c[i] = g.w_c;
+            if constexpr (Model::friction) {
+              DBM_BEAM_FRICTION_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
+              blk.F_t_y[i] = g.F_t_y, blk.F_t_z[i] = g.F_t_z;
+            }
           }
         }
       }
@@ -330,8 +377,7 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
         load_factors<T> g;
         if constexpr (Model::damage) g = load_factors<T>{blk.s_N[i], blk.s_t[i], blk.N_add[i], blk.w_c[i]};
         if constexpr (Model::friction) g.F_t_y = blk.F_t_y[i], g.F_t_z = blk.F_t_z[i];
-        beam_state<T> s;  // the onset state, read by the default closure only
-        DBM_BEAM_STATE_FIELDS(DBM_DETAIL_LOAD_STATE)
+        DBM_DETAIL_LOAD_BEAM_STATE;  // the onset state, read by the default closure only
         beam_step_result<T> r;
         detail::loads_stage<Model>(c, s, blk.load(i), g, r.force_1, r.moment_1, r.moment_2);
         DBM_DETAIL_STORE_LOADS(k, r);
@@ -340,6 +386,7 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
   }
 #undef DBM_DETAIL_STORE_LOADS
 #undef DBM_DETAIL_GATHER_ELEMENTS
+#undef DBM_DETAIL_LOAD_BEAM_STATE
 #undef DBM_DETAIL_STORE_STATE
 #undef DBM_DETAIL_LOAD_STATE
 #undef DBM_DETAIL_LOAD_CONSTANT

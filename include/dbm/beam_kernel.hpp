@@ -585,6 +585,63 @@ DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T
   return out;
 }
 
+/// The run-time skip of the damage stage (staged_loop<B, W>, beam_arrays.hpp):
+/// models whose damage stage, for an undamaged open beam below its elastic
+/// limit, reduces to constants and the closure onset's following the beam.
+/// Not with effect::damage_factor ((1 - F) + F may round below 1), friction
+/// (its slip follows the face), the energy-conjugate modes (other openings) or
+/// the printed closure.
+template <class Model>
+inline constexpr bool skippable_damage_stage = Model::damage && !Model::damage_factor && !Model::friction &&
+                                               !Model::energy_conjugate && !Model::printed_closure;
+
+/// Whether damage_stage<Model> would leave beam (c, s) with kinematics k
+/// undamaged and give it the factors of undamaged_open_stage: 1 - D = 1, not
+/// broken, both pseudo-mode openings (eq 8-9, the same functions as the stage)
+/// at most 3/8 of their pure-mode elastic limits, so that eq 2's
+/// (a / de_I)^2 + (b / de_II)^2 is at most 0.28, which no rounding brings to 1;
+/// with the default closure, open (L >= L0) or compressed with D_c = 0 (a beam
+/// never damaged: no closure force, no restore).  NaN openings give false.
+template <class Model, class T>
+DBM_INLINE bool far_below_elastic_limit(const beam_constants<T>& c, const beam_state<T>& s,
+                                        const beam_kinematics<T>& k) {
+  using std::abs;
+  T b(0);
+  if constexpr (Model::mode_II) b = curvilinear_excess<typename Model::curvilinear_rule>(k.L, k.slopes);
+  if constexpr (Model::torsion) b = b + c.radius * abs(k.theta_t);
+  const T margin(0.375);  // exact in binary
+  bool contact_free = true;
+  if constexpr (Model::onset_closure) contact_free = (k.elongation >= T(0)) | (s.onset_D == T(0));
+  return (s.one_minus_D == T(1)) & (s.broken == T(0)) & contact_free & (k.elongation <= margin * c.delta_e_I) &
+         (b <= margin * c.delta_e_II);
+}
+
+/// damage_stage<Model> for a beam where far_below_elastic_limit holds, bit for
+/// bit (tests/unit/test_beam_kernel.cpp): 1 - D, the flag and the dissipated
+/// energies unchanged (D does not grow), factors 1 and no closure terms, and
+/// with the default closure the onset state following the beam while it is
+/// open (D_c = 1 - (1 - D) = 0) and frozen while it is compressed, where the
+/// closure's normal force is D_c K0 (L - L0) = -0 (the sum's identity, as the
+/// stage computes it).
+template <class Model, class T>
+DBM_INLINE load_factors<T> undamaged_open_stage(beam_state<T>& s, const beam_kinematics<T>& k) {
+  static_assert(skippable_damage_stage<Model>, "undamaged_open_stage: a model whose damage stage is not skipped");
+  load_factors<T> out;
+  if constexpr (Model::onset_closure) {
+    const bool open = k.elongation >= T(0);
+    s.onset_D = select(open, T(0), s.onset_D);
+    s.onset_theta_y1 = select(open, k.theta_y1, s.onset_theta_y1);
+    s.onset_theta_z1 = select(open, k.theta_z1, s.onset_theta_z1);
+    s.onset_theta_y2 = select(open, k.theta_y2, s.onset_theta_y2);
+    s.onset_theta_z2 = select(open, k.theta_z2, s.onset_theta_z2);
+    s.onset_theta_t = select(open, k.theta_t, s.onset_theta_t);
+    out.N_add = select(open, T(0), T(-0.0));
+  } else {
+    (void)s, (void)k;
+  }
+  return out;
+}
+
 /// Stage 5, world loads: the undamaged forces times the factors (with the
 /// default closure, plus w_c times the transverse loads since onset, from the
 /// onset state in s), rotated to the world frame.

@@ -44,7 +44,9 @@ struct history {
   std::vector<V<T>> stretch;                       // per-step motion of element 2k+1
   std::vector<Q<T>> turn1, turn2;                  // per-step rotations of both
 
-  explicit history(int n, unsigned seed = 5) {
+  /// scale: the per-step motions' size (1: rupture within a few steps; small:
+  /// many beams stay far below their elastic limit for many steps).
+  explicit history(int n, unsigned seed = 5, double scale = 1) {
     std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> u(-1, 1);
     const auto params = dbm::make_damage_parameters(T(50), T(8e-5), T(8));
@@ -64,10 +66,10 @@ struct history {
       start.push_back(b);
       const T de = beams.back().modes.delta_e_I;
       const V<T> side = dir.unitOrthogonal();
-      stretch.push_back((dir * T(u(rng) + 0.3) + side * T(0.5 * u(rng))) * T(de));
-      turn1.push_back(Q<T>(Eigen::AngleAxis<T>(T(2e-4 * u(rng)), V<T>(T(u(rng)), T(u(rng)), T(u(rng))).normalized())));
-      turn2.push_back(Q<T>(Eigen::AngleAxis<T>(T(2e-4 * u(rng)), dir)) *
-                      Q<T>(Eigen::AngleAxis<T>(T(2e-4 * u(rng)), side)));
+      stretch.push_back((dir * T(u(rng) + 0.3) + side * T(0.5 * u(rng))) * T(scale * de));
+      turn1.push_back(Q<T>(Eigen::AngleAxis<T>(T(scale * 2e-4 * u(rng)), V<T>(T(u(rng)), T(u(rng)), T(u(rng))).normalized())));
+      turn2.push_back(Q<T>(Eigen::AngleAxis<T>(T(scale * 2e-4 * u(rng)), dir)) *
+                      Q<T>(Eigen::AngleAxis<T>(T(scale * 2e-4 * u(rng)), side)));
     }
   }
   void advance(std::vector<dbm::element_state<T>>& e) const {
@@ -89,7 +91,7 @@ void flatten(const std::vector<dbm::element_state<T>>& e, std::vector<T>& pos, s
 }
 
 template <class T, class Model, class Loop = dbm::fused_loop>
-void compare_bits(const history<T>& h, int* broken_seen) {
+void compare_bits(const history<T>& h, int* broken_seen, dbm::detail::skip_count* count = nullptr) {
   const int n = int(h.beams.size());
   std::vector<dbm::damaging_beam<T>> ref = h.beams;
   dbm::beam_arrays<T> arr;
@@ -102,7 +104,9 @@ void compare_bits(const history<T>& h, int* broken_seen) {
   for (int step = 0; step < 24; ++step) {
     h.advance(e);
     flatten(e, pos, quat);
-    dbm::update_beams<Model, Loop>(arr, 0, arr.size(), pos.data(), quat.data(), out);
+    // update_beams' packed overload, with the skip count.
+    dbm::detail::update_beams_over<Model, Loop, true>(arr, 0, arr.size(),
+                                                      dbm::element_arrays<T>{pos.data(), quat.data()}, out, count);
     for (int k = 0; k < n; ++k) {
       const auto r = dbm::update_beam<Model>(ref[k], e[2 * k], e[2 * k + 1]);
       const T mine[] = {out.fx[k],  out.fy[k],  out.fz[k],  out.m1x[k], out.m1y[k], out.m1z[k],
@@ -157,11 +161,44 @@ void compare_all_bits() {
   CHECK(broken > 2000);
 }
 
+/// The run-time skip of the damage stage (staged_loop<B, W>): the same bits as
+/// update_beam, on gentle histories where runs of beams stay far below their
+/// elastic limit for some steps and then pass it, for every model it applies
+/// to (and a model it does not, which must ignore W).
+template <class T>
+void compare_skipping_bits() {
+  const history<T> gentle(2000, 7, 0.1);
+  int broken = 0;
+  dbm::detail::skip_count all, none, no_closure, off;
+  compare_bits<T, dbm::model<>, dbm::staged_loop<128, 4>>(gentle, &broken, &all);
+  compare_bits<T, dbm::model<>, dbm::staged_loop<7, 2>>(gentle, &broken, &none);
+  compare_bits<T, dbm::model<fx::damage | fx::mode_II | fx::torsion>, dbm::staged_loop<128, 8>>(gentle, &broken,
+                                                                                                  &no_closure);
+  compare_bits<T, dbm::model<fx::all | fx::friction>, dbm::staged_loop<128, 4>>(gentle, &broken, &off);
+  // Histories to rupture (broken beams are never skipped).
+  const history<T> fast(2000);
+  int fast_broken = 0;
+  dbm::detail::skip_count fast_count;
+  compare_bits<T, dbm::model<>, dbm::staged_loop<128, 4>>(fast, &fast_broken, &fast_count);
+  CHECK(fast_broken > 100);
+  for (const auto* c : {&all, &none, &no_closure}) {
+    CAPTURE(c->skipped);
+    CAPTURE(c->runs);
+    CHECK(c->skipped > 0);          // the skip ran
+    CHECK(c->skipped < c->runs);    // and so did the full stage
+  }
+  CHECK(off.runs == 0);  // friction: never looked at
+}
+
 }  // namespace
 
 TEST_CASE_TEMPLATE("update_beams and update_beam give the same bits along histories to rupture", T, float,
                    double) {
   compare_all_bits<T>();
+}
+
+TEST_CASE_TEMPLATE("the run-time skip of the damage stage changes no bit", T, float, double) {
+  compare_skipping_bits<T>();
 }
 
 // Float beams on double element states (the mixed precision of
