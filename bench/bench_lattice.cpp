@@ -37,23 +37,25 @@ const lt::specimen& cylinder(int elements) {
   return *s;
 }
 
-// The cylinder tension set-up of examples/cylinder_tension.cpp, a few steps in;
+// The cylinder tension set-up of examples/cylinder_tension.cpp (groups 0 and 1:
+// the bottom and the top end, moving at -+end_speed), `steps` steps in;
 // B: the beams' scalar (float with T = double: the mixed precision).
 template <class T, class Model, class B = T>
-std::unique_ptr<lt::integrator<T, Model, B>> tension(int elements) {
+std::unique_ptr<lt::integrator<T, Model, B>> tension(int elements, double end_speed = 0.8e-3,
+                                                     double dt_ratio = 0.1, long steps = 10) {
   const lt::specimen& s = cylinder(elements);
   lt::material m{100.3e9, 0.3, dbm::make_damage_parameters(50.0, 8e-5, 8.0)};
   m.snap_back = lt::snap_back_policy::raise_energy;
   if constexpr (Model::friction) m.friction = 0.6;
-  auto lat = std::make_unique<lt::integrator<T, Model, B>>(s, m, 0.1);
+  auto lat = std::make_unique<lt::integrator<T, Model, B>>(s, m, dt_ratio);
   std::vector<int> bottom, top;
   for (int i = 0; i < s.element_count(); ++i) {
     if (s.position[i].z() < s.min_distance) bottom.push_back(i);
     else if (s.position[i].z() > 0.070 - s.min_distance) top.push_back(i);
   }
-  lat->impose_velocity(lat->add_group("bottom", bottom), lt::dof::z, -0.8e-3);
-  lat->impose_velocity(lat->add_group("top", top), lt::dof::z, +0.8e-3);
-  lat->run(10);
+  lat->impose_velocity(lat->add_group("bottom", bottom), lt::dof::z, -end_speed);
+  lat->impose_velocity(lat->add_group("top", top), lt::dof::z, +end_speed);
+  lat->run(steps);
   return lat;
 }
 
@@ -197,18 +199,9 @@ struct run_state {
 const std::vector<run_state>& tension_states() {
   static std::vector<run_state> states;
   if (!states.empty()) return states;
-  const lt::specimen& s = cylinder(5700);
-  lt::material m{100.3e9, 0.3, dbm::make_damage_parameters(50.0, 8e-5, 8.0)};
-  m.snap_back = lt::snap_back_policy::raise_energy;
-  lt::integrator<double, full> lat(s, m, 0.5);
-  std::vector<int> bottom, top;
-  for (int i = 0; i < s.element_count(); ++i) {
-    if (s.position[i].z() < s.min_distance) bottom.push_back(i);
-    else if (s.position[i].z() > 0.070 - s.min_distance) top.push_back(i);
-  }
-  const int gb = lat.add_group("bottom", bottom), gt = lat.add_group("top", top);
-  lat.impose_velocity(gb, lt::dof::z, -12.5e-3);
-  lat.impose_velocity(gt, lt::dof::z, +12.5e-3);
+  const auto run = tension<double, full>(5700, 12.5e-3, 0.5, 0);
+  auto& lat = *run;
+  const int gb = 0, gt = 1;
   const double gauge = 0.070, area = 3.141592653589793 * 0.035 * 0.035;
   double peak = 0;
   auto take = [&](double strain, double stress) {
