@@ -386,6 +386,20 @@ DBM_INLINE pseudo_mode_constants<T> mode_constants_of(const beam_constants<T>& c
   return m;
 }
 
+/// The default closure's onset state (closure_onset) while the beam is open:
+/// D_c takes the beam's D (open), the rotations follow it (follow: open and not
+/// broken); compressed, all of it stays frozen.  damage_stage and
+/// undamaged_open_stage both write it through here.
+template <class T>
+DBM_INLINE void follow_contact_onset(beam_state<T>& s, const beam_kinematics<T>& k, bool open, bool follow, T D) {
+  s.onset_D = select(open, D, s.onset_D);
+  s.onset_theta_y1 = select(follow, k.theta_y1, s.onset_theta_y1);
+  s.onset_theta_z1 = select(follow, k.theta_z1, s.onset_theta_z1);
+  s.onset_theta_y2 = select(follow, k.theta_y2, s.onset_theta_y2);
+  s.onset_theta_z2 = select(follow, k.theta_z2, s.onset_theta_z2);
+  s.onset_theta_t = select(follow, k.theta_t, s.onset_theta_t);
+}
+
 /// The undamaged transverse loads of the rotations since contact onset,
 /// theta - theta_c (stage 2 on the shifted angles, the current lever arm), and
 /// their energy psi_t0(theta - theta_c).
@@ -551,13 +565,7 @@ DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T
       const T te = r.undamaged_energy.total();
       const bool finite = T(te - te) == T(0);
       const bool open = (k.elongation >= T(0)) & finite;
-      const bool follow = open & !broken;
-      s.onset_D = select(open, T(T(1) - omd), s.onset_D);
-      s.onset_theta_y1 = select(follow, k.theta_y1, s.onset_theta_y1);
-      s.onset_theta_z1 = select(follow, k.theta_z1, s.onset_theta_z1);
-      s.onset_theta_y2 = select(follow, k.theta_y2, s.onset_theta_y2);
-      s.onset_theta_z2 = select(follow, k.theta_z2, s.onset_theta_z2);
-      s.onset_theta_t = select(follow, k.theta_t, s.onset_theta_t);
+      follow_contact_onset(s, k, open, open & !broken, T(T(1) - omd));
       const closure_terms<T> cl = closure_of<Model>(c, s, k, transverse);
       out.N_add = cl.normal_force;
       out.w_c = cl.transverse_factor;
@@ -629,12 +637,7 @@ DBM_INLINE load_factors<T> undamaged_open_stage(beam_state<T>& s, const beam_kin
   load_factors<T> out;
   if constexpr (Model::onset_closure) {
     const bool open = k.elongation >= T(0);
-    s.onset_D = select(open, T(0), s.onset_D);
-    s.onset_theta_y1 = select(open, k.theta_y1, s.onset_theta_y1);
-    s.onset_theta_z1 = select(open, k.theta_z1, s.onset_theta_z1);
-    s.onset_theta_y2 = select(open, k.theta_y2, s.onset_theta_y2);
-    s.onset_theta_z2 = select(open, k.theta_z2, s.onset_theta_z2);
-    s.onset_theta_t = select(open, k.theta_t, s.onset_theta_t);
+    follow_contact_onset(s, k, open, open, T(0));
     out.N_add = select(open, T(0), T(-0.0));
   } else {
     (void)s, (void)k;
