@@ -261,6 +261,12 @@ void sizes_threads(benchmark::internal::Benchmark* b) {
     for (int t : {1, 2}) b->Args({e, t});
   b->ArgNames({"elements", "threads"})->UseRealTime()->Unit(benchmark::kMicrosecond);
 }
+// Lattices whose beam arrays fit in L2 (300 elements: 0.6 MB) or nearly (1700):
+// against 5700 they tell whether the beam loop waits for memory.
+void cache_sizes(benchmark::internal::Benchmark* b) {
+  for (int e : {300, 1700}) b->Args({e, 1});
+  b->ArgNames({"elements", "threads"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+}
 void sizes_one_thread(benchmark::internal::Benchmark* b) {
   for (int e : {5700, 22000}) b->Args({e, 1});
   b->ArgNames({"elements", "threads"})->UseRealTime()->Unit(benchmark::kMicrosecond);
@@ -280,6 +286,8 @@ DBM_BENCH_PHASE(double, friction, step)
 DBM_BENCH_PHASE(double, friction, beams)
 DBM_BENCH_PHASE(double, elastic, step)
 DBM_BENCH_PHASE(double, elastic, beams)
+BENCHMARK_TEMPLATE(BM_lattice, double, full, phase::beams)->Name("BM_beams<double, full>")->Apply(cache_sizes);
+BENCHMARK_TEMPLATE(BM_lattice, double, elastic, phase::beams)->Name("BM_beams<double, elastic>")->Apply(cache_sizes);
 DBM_BENCH_PHASE(float, full, step)
 DBM_BENCH_PHASE(float, full, beams)
 // Mixed precision: double elements, float beams (lattice::integrator<double, Model, float>).
