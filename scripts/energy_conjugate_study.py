@@ -32,6 +32,9 @@ sys.path.insert(0, os.path.join(root, "scripts"))
 import benchlib  # noqa: E402
 import report_lattice_energetics as energetics  # noqa: E402
 LAWS = (("all", "published"), ("energy_conjugate", "energy-conjugate"))
+# (elements, case-name prefix) of the alpha sweeps; the first of each kept its older name.
+ALPHA_TENSION = ((1700, "alpha_tension_a"), (5700, "alpha_tension_5700_a"))
+ALPHA_COMPRESSION = ((600, "alpha_compression_a"), (1700, "alpha_compression_1700_a"))
 
 
 def cases():
@@ -50,17 +53,24 @@ def cases():
             out.append((f"compression_1700_{ends}_{law}", "cylinder_compression",
                         ["--elements", "1700", "--seed", "1", "--speed", "0.0125", "--ends", ends,
                          "--effects", law]))
-        out.append((f"compression_5700_free_{law}", "cylinder_compression",
-                    ["--elements", "5700", "--seed", "1", "--speed", "0.0125", "--ends", "free",
-                     "--effects", law]))
-        for a in (1, 2, 4, 8, 16):
-            out.append((f"alpha_tension_a{a}_{law}", "cylinder_tension",
-                        ["--elements", "1700", "--seed", "1", "--speed", "0.1", "--alpha", str(a),
+        # 5700 elements: 15 to 30 minutes a run on one thread.
+        for ends in ("free", "clamped"):
+            out.append((f"compression_5700_{ends}_{law}", "cylinder_compression",
+                        ["--elements", "5700", "--seed", "1", "--speed", "0.0125", "--ends", ends,
                          "--effects", law]))
-        for a in (1, 4, 8, 16, 32):
-            out.append((f"alpha_compression_a{a}_{law}", "cylinder_compression",
-                        ["--elements", "600", "--seed", "1", "--speed", "0.0125", "--alpha", str(a),
-                         "--effects", law]))
+        # Alpha in tension at 1700 (names without a size) and 5700 elements.
+        for n, prefix in ALPHA_TENSION:
+            for a in (1, 2, 4, 8, 16):
+                out.append((f"{prefix}{a}_{law}", "cylinder_tension",
+                            ["--elements", str(n), "--seed", "1", "--speed", "0.1", "--alpha", str(a),
+                             "--effects", law]))
+        # Alpha in compression at 600 (names without a size) and 1700 elements (5700 would
+        # take 5 hours for the ten runs).
+        for n, prefix in ALPHA_COMPRESSION:
+            for a in (1, 4, 8, 16, 32):
+                out.append((f"{prefix}{a}_{law}", "cylinder_compression",
+                            ["--elements", str(n), "--seed", "1", "--speed", "0.0125", "--alpha", str(a),
+                             "--effects", law]))
     return out
 
 
@@ -133,6 +143,7 @@ def row(s, compression=False):
         "split": s.get("dissipation_split"),
         "end": s.get("_end_over_peak"),
         "Gf_half": s.get("_Gf_half"),
+        "completed": s.get("completed"),
     }
 
 
@@ -230,7 +241,7 @@ def report(out_dir):
     # Compression.
     c = ["| elements | ends | published: peak (MPa) | balance error | energy-conjugate: peak (MPa) | balance error |",
          "|---:|---|---:|---:|---:|---:|"]
-    for n, ends in ((1700, "free"), (1700, "clamped"), (5700, "free")):
+    for n, ends in ((1700, "free"), (1700, "clamped"), (5700, "free"), (5700, "clamped")):
         cells = []
         for law, _ in LAWS:
             r = row(load(out_dir, f"compression_{n}_{ends}_{law}"), compression=True)
@@ -241,17 +252,34 @@ def report(out_dir):
               [f"{e}, {l}" for e in ("free", "clamped") for _, l in LAWS], dst,
               "Compression, 1700 elements, seed 1, 12.5 mm/s", compression=True):
         pics.append("![compression 1700](img/energy_conjugate_compression_1700.png)")
-    # Alpha.
-    a = ["| alpha | tension (1700, 0.1 m/s) published: peak | G_f | energy-conjugate: peak | G_f "
-         "| compression (600, 12.5 mm/s) published: peak | energy-conjugate: peak |",
-         "|---:|---:|---:|---:|---:|---:|---:|"]
-    for al in (1, 2, 4, 8, 16, 32):
-        tc = [row(load(out_dir, f"alpha_tension_a{al}_{law}")) for law, _ in LAWS]
-        cc = [row(load(out_dir, f"alpha_compression_a{al}_{law}"), compression=True) for law, _ in LAWS]
-        t_cells = (f"{cell(tc[0], 'peak', '.3f')} | {cell(tc[0], 'Gf', '.1f')} | "
-                   f"{cell(tc[1], 'peak', '.3f')} | {cell(tc[1], 'Gf', '.1f')}") if al != 32 else "| | |"
-        c_cells = f"{cell(cc[0], 'peak', '.2f')} | {cell(cc[1], 'peak', '.2f')}" if al != 2 else "|"
-        a.append(f"| {al} | {t_cells} | {c_cells} |")
+    # Alpha: one table per loading, a column pair per size.
+    a = []
+    for kind, sizes, alphas, what in (("tension", ALPHA_TENSION, (1, 2, 4, 8, 16), "0.1 m/s"),
+                                      ("compression", ALPHA_COMPRESSION, (1, 4, 8, 16, 32),
+                                       "12.5 mm/s, free ends")):
+        comp = kind == "compression"
+        tails = []  # end / peak of the runs stopped by the strain limit
+        head = ["alpha"]
+        for n, _ in sizes:
+            for _, label in LAWS:
+                head += [f"{n}, {label}: peak (MPa)"] + ([] if comp else ["G_f (J/m^2)"])
+        a += [f"Alpha in {kind} ({what}, seed 1):", "", "| " + " | ".join(head) + " |",
+              "|" + "---:|" * len(head)]
+        for al in alphas:
+            cells = [str(al)]
+            for _, prefix in sizes:
+                for law, _ in LAWS:
+                    r = row(load(out_dir, f"{prefix}{al}_{law}"), compression=comp)
+                    # *: the run reached the strain limit before complete failure.
+                    mark = "*" if r is not None and not r["completed"] else ""
+                    if mark and r["end"] is not None:
+                        tails.append(r["end"])
+                    cells += [cell(r, "peak", ".2f" if comp else ".3f")] + ([] if comp else [cell(r, "Gf", ".1f") + mark])
+            a.append("| " + " | ".join(cells) + " |")
+        if tails:
+            a += ["", "G_f to complete failure, or (*) to the strain limit 2e-3, where the tail still carried "
+                  f"{min(tails):.0%} to {max(tails):.0%} of the peak."]
+        a.append("")
     # What the numbers say, computed from them.
     say = []
     for n in (1700, 5700):
@@ -273,19 +301,35 @@ def report(out_dir):
             if fr and fr["holds"] and tm:
                 say.append(f"* Compression / tension, {n} elements, free ends, {label}: "
                            f"{fr['peak'] / (sum(x[0] for x in tm) / len(tm)):.1f} (paper: about 10).")
+    for n, prefix in ALPHA_TENSION:
+        for law, label in LAWS:
+            pk = [r["peak"] for r in (row(load(out_dir, f"{prefix}{al}_{law}")) for al in (1, 2, 4, 8))
+                  if r and r["holds"]]
+            if len(pk) == 4:
+                say.append(f"* Alpha 1 to 8 in tension (Fig. 12, paper: no influence; {n} elements), {label}: peak "
+                           f"{pk[0]:.2f} to {pk[-1]:.2f} MPa ({pk[-1] / pk[0] - 1:+.0%}).")
+    for n, prefix in ALPHA_TENSION:
+        for law, label in LAWS:
+            rs = [r for r in (row(load(out_dir, f"{prefix}{al}_{law}")) for al in (1, 2, 4, 8, 16))
+                  if r and r["holds"]]
+            if rs:
+                done = sum(1 for r in rs if r["completed"])
+                say.append(f"* G_f over alpha 1 to 16 in tension at 0.1 m/s ({n} elements), {label}: "
+                           f"{min(r['Gf'] for r in rs):.0f} to {max(r['Gf'] for r in rs):.0f} J/m^2; "
+                           f"{done} of {len(rs)} runs reach complete failure before the strain limit.")
+    for n, prefix in ALPHA_COMPRESSION:
+        for law, label in LAWS:
+            pk = [(al, r["peak"]) for al in (1, 4, 8, 16, 32)
+                  for r in [row(load(out_dir, f"{prefix}{al}_{law}"), compression=True)] if r and r["holds"]]
+            if pk:
+                say.append(f"* Alpha in compression (Fig. 19; {n} elements, free ends), {label}: peak "
+                           + ", ".join(f"{p:.1f}" for _, p in pk) + " MPa at alpha "
+                           + ", ".join(str(a) for a, _ in pk) + ".")
     for law, label in LAWS:
-        pk = [r["peak"] for r in (row(load(out_dir, f"alpha_tension_a{al}_{law}")) for al in (1, 2, 4, 8))
-              if r and r["holds"]]
-        if len(pk) == 4:
-            say.append(f"* Alpha 1 to 8 in tension (Fig. 12, paper: no influence), {label}: peak "
-                       f"{pk[0]:.2f} to {pk[-1]:.2f} MPa ({pk[-1] / pk[0] - 1:+.0%}).")
-    for law, label in LAWS:
-        pk = [(al, r["peak"]) for al in (1, 4, 8, 16, 32)
-              for r in [row(load(out_dir, f"alpha_compression_a{al}_{law}"), compression=True)] if r and r["holds"]]
-        if pk:
-            say.append(f"* Alpha in compression (Fig. 19; 600 elements, free ends), {label}: peak "
-                       + ", ".join(f"{p:.1f}" for _, p in pk) + " MPa at alpha " + ", ".join(str(a) for a, _ in pk)
-                       + ".")
+        fr, cl = (row(load(out_dir, f"compression_5700_{e}_{law}"), compression=True) for e in ("free", "clamped"))
+        if fr and cl and fr["holds"] and cl["holds"]:
+            say.append(f"* Compression, 5700 elements, clamped / free ends, {label}: {cl['peak'] / fr['peak']:.2f} "
+                       f"({cl['peak']:.1f} / {fr['peak']:.1f} MPa).")
     lines += [
         "# The energy-conjugate law on the lattice",
         "",
@@ -332,7 +376,6 @@ def report(out_dir):
         "## Alpha (Fig. 12, 19)",
         "",
         *a,
-        "",
         "Regenerate: `scripts/energy_conjugate_study.py --build build-rel --out results/energy_conjugate`",
         "(the runs that are missing are made first).",
         "",
