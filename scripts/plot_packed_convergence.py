@@ -2,11 +2,14 @@
 """The tension peak's convergence with the element count, from cylinder_tension runs
 (docs/verification.md section 7, "Convergence of the peak on the packed lattice").
 
-usage: plot_packed_convergence.py [-o PNG] [--csv CSV] RUN_DIR [RUN_DIR ...]
+usage: plot_packed_convergence.py [-o PNG] [--csv CSV] RUN [RUN ...]
        (Debian's python3-matplotlib, numpy)
 
-Each RUN_DIR is the --out of a cylinder_tension run (its summary.json): the runs of one
-lattice and loading, any number of seeds per size. A run whose energy balance broke
+Each RUN is the --out of a cylinder_tension run (its summary.json), or a CSV this script
+wrote (its rows are runs made before: the table grows without keeping every run's
+directory): the runs of one lattice and loading, any number of seeds per size. A run of
+the same size and seed given again replaces the earlier one (and the difference of the
+peaks is printed: a rerun is a reproduction check). A run whose energy balance broke
 (summary.json's energy_balance_holds false) is reported as such and left out of the
 means. Prints one markdown row per run and one per size (mean, range, the mean's
 distance from the finest size's mean), writes them as CSV (--csv; default: next to the
@@ -48,6 +51,27 @@ def run(d):
     }
 
 
+def csv_runs(path):
+    """The runs of a CSV written by this script."""
+    out = []
+    for row in csv.DictReader(open(path)):
+        out.append({
+            "run": f"{path} (n{row['elements']} s{row['seed']})",
+            "lattice": row.get("lattice") or None,
+            "elements": int(row["elements"]),
+            "seed": int(row["seed"]),
+            "E_mu_Pa": float(row["E_mu_Pa"]),
+            "r_mu": float(row["r_mu"]),
+            "protected_ends_m": float(row["protected_ends_m"]) if row.get("protected_ends_m") else None,
+            "peak_MPa": float(row["peak_MPa"]),
+            "peak_strain": float(row["peak_strain"]),
+            "max_energy_error": float(row["max_energy_error"]),
+            "balance_holds": row["balance_holds"] == "1",
+            "wall_s": float(row["wall_s"]) if row.get("wall_s") else float("nan"),
+        })
+    return out
+
+
 def main(argv):
     png = os.path.join(ROOT, "docs", "img", "verification_packed_convergence.png")
     out_csv = None
@@ -64,7 +88,16 @@ def main(argv):
         print(__doc__)
         return 2
     out_csv = out_csv or os.path.splitext(png)[0] + ".csv"
-    runs = sorted((run(d) for d in dirs), key=lambda r: (r["elements"], r["seed"]))
+    by_key = {}
+    for d in dirs:
+        for r in (csv_runs(d) if d.endswith(".csv") else [run(d)]):
+            key = (r["elements"], r["seed"])
+            if key in by_key:
+                print(f"n{key[0]} s{key[1]}: {r['run']} replaces {by_key[key]['run']}; peak "
+                      f"{r['peak_MPa']:.6f} against {by_key[key]['peak_MPa']:.6f} MPa "
+                      f"({r['peak_MPa'] / by_key[key]['peak_MPa'] - 1:+.2e})")
+            by_key[key] = r
+    runs = sorted(by_key.values(), key=lambda r: (r["elements"], r["seed"]))
     print("| run | elements | seed | E_mu (GPa) | r_mu | peak (MPa) | peak strain | balance error | balance |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---|")
     for r in runs:
@@ -86,10 +119,13 @@ def main(argv):
         rows.append((n, len(p), means[n], min(p), max(p), rel))
     with open(out_csv, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["elements", "seed", "peak_MPa", "peak_strain", "max_energy_error", "balance_holds", "E_mu_Pa", "r_mu"])
+        w.writerow(["elements", "seed", "peak_MPa", "peak_strain", "max_energy_error", "balance_holds", "E_mu_Pa", "r_mu",
+                    "lattice", "protected_ends_m", "wall_s"])
         for r in runs:
             w.writerow([r["elements"], r["seed"], f"{r['peak_MPa']:.6f}", f"{r['peak_strain']:.6e}",
-                        f"{r['max_energy_error']:.6f}", int(r["balance_holds"]), f"{r['E_mu_Pa']:.6g}", f"{r['r_mu']:.6g}"])
+                        f"{r['max_energy_error']:.6f}", int(r["balance_holds"]), f"{r['E_mu_Pa']:.6g}", f"{r['r_mu']:.6g}",
+                        r["lattice"] or "", "" if r["protected_ends_m"] is None else f"{r['protected_ends_m']:g}",
+                        "" if r["wall_s"] != r["wall_s"] else f"{r['wall_s']:.0f}"])
 
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     for r in good:
@@ -105,8 +141,9 @@ def main(argv):
     ax.set_xscale("log")
     ax.set_xlabel("elements")
     ax.set_ylabel("peak stress (MPa)")
-    lat = runs[0]["lattice"] if runs else ""
-    pe = runs[0]["protected_ends_m"] if runs else 0
+    # From the first run that records them (rows of an older CSV may not).
+    lat = next((r["lattice"] for r in runs if r["lattice"]), "")
+    pe = next((r["protected_ends_m"] for r in runs if r["protected_ends_m"] is not None), 0)
     ax.set_title(f"tension peak vs size: {lat} lattice" + (f", protected ends {1000 * pe:g} mm" if pe else ""),
                  fontsize=10)
     ax.legend(fontsize=8, loc="lower right")

@@ -411,13 +411,15 @@ public:
       checkpoint::reader er{ext, 0, about};
       extension(er, path);
     }
-    checkpoint::reader split_flag{payload, std::size_t(4 + 4 * 8 + 8 + 4 * 8)};
-    if (bool(split_flag.value<std::uint8_t>()) != split_.on)
+    // Read in the order written; nothing is restored before the split's flag is checked.
+    const auto steps = r.value<std::int64_t>();
+    double clocks[4];  // time, external work, damping work, initial energy
+    for (double& v : clocks) v = r.value<double>();
+    if (bool(r.value<std::uint8_t>()) != split_.on)
       throw dbm::io_error(about + "was written with the dissipation split " + (split_.on ? "off" : "on") +
                           "; set_dissipation_split(" + (split_.on ? "false" : "true") + ") before loading it");
-    steps_ = long(r.value<std::int64_t>());
-    for (double* v : {&time_, &external_work_, &damping_work_, &initial_energy_}) *v = r.value<double>();
-    r.value<std::uint8_t>();  // the split's flag, checked above
+    steps_ = long(steps);
+    time_ = clocks[0], external_work_ = clocks[1], damping_work_ = clocks[2], initial_energy_ = clocks[3];
     for (double* v : {&split_.axial, &split_.bending_shear, &split_.torsion, &split_.eq12_mode_I,
                       &split_.eq12_mode_II})
       *v = r.value<double>();
