@@ -385,53 +385,79 @@ inline bool segment_crosses_notch(const Eigen::Vector3d& a, const Eigen::Vector3
   return true;
 }
 
-/// Uniform grid over a box with cells at least `cell` wide: the points closer than
-/// `cell` to a query are in the 3^dim cells around it.
-class point_grid {
+/// Uniform cells over a box, at least `cell` wide (one layer along x in 2D):
+/// what point_grid and sphere_cells share.  A point's cell is clamped into the
+/// box; the points within `cell` of one are in the 3^dim cells around its own.
+class cell_geometry {
 public:
-  point_grid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double cell, int dim)
-      : lo_(lo) {
+  cell_geometry(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double cell, int dim) : lo_(lo) {
     for (int k = 0; k < 3; ++k) {
       const double e = hi[k] - lo[k];
       n_[k] = (dim == 2 && k == 0) ? 1 : std::max(1, static_cast<int>(std::floor(e / cell)));
       inv_[k] = static_cast<double>(n_[k]) / e;
     }
-    head_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2], -1);
   }
+  std::size_t cell_count() const { return static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]; }
+  void locate(const Eigen::Vector3d& p, int c[3]) const {
+    for (int k = 0; k < 3; ++k)
+      c[k] = std::clamp(static_cast<int>(std::floor((p[k] - lo_[k]) * inv_[k])), 0, n_[k] - 1);
+  }
+  std::size_t index(int i, int j, int k) const { return (static_cast<std::size_t>(i) * n_[1] + j) * n_[2] + k; }
+  std::size_t index(const Eigen::Vector3d& p) const {
+    int c[3];
+    locate(p, c);
+    return index(c[0], c[1], c[2]);
+  }
+  /// f(h) for the index h of every cell around cell (i, j, k) and itself, in
+  /// ascending order; f returns false to stop (then so does this, with false).
+  template <class F>
+  bool for_each_neighbour(int i, int j, int k, F&& f) const {
+    for (int a = std::max(0, i - 1); a <= std::min(n_[0] - 1, i + 1); ++a)
+      for (int b = std::max(0, j - 1); b <= std::min(n_[1] - 1, j + 1); ++b)
+        for (int e = std::max(0, k - 1); e <= std::min(n_[2] - 1, k + 1); ++e)
+          if (!f(index(a, b, e))) return false;
+    return true;
+  }
+  /// The cell (i, j, k) of index h.
+  void cell_of(std::size_t h, int c[3]) const {
+    c[0] = static_cast<int>(h / (static_cast<std::size_t>(n_[1]) * n_[2]));
+    c[1] = static_cast<int>((h / n_[2]) % n_[1]), c[2] = static_cast<int>(h % n_[2]);
+  }
+
+private:
+  Eigen::Vector3d lo_;
+  int n_[3];
+  double inv_[3];
+};
+
+/// Uniform grid over a box with cells at least `cell` wide: the points closer than
+/// `cell` to a query are in the 3^dim cells around it.
+class point_grid {
+public:
+  point_grid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double cell, int dim)
+      : cells_(lo, hi, cell, dim), head_(cells_.cell_count(), -1) {}
 
   /// True when no stored point is closer than sqrt(d2) to p.
   bool far_from_all(const Eigen::Vector3d& p, double d2,
                     const std::vector<Eigen::Vector3d>& pts) const {
     int c[3];
-    locate(p, c);
-    for (int i = std::max(0, c[0] - 1); i <= std::min(n_[0] - 1, c[0] + 1); ++i)
-      for (int j = std::max(0, c[1] - 1); j <= std::min(n_[1] - 1, c[1] + 1); ++j)
-        for (int k = std::max(0, c[2] - 1); k <= std::min(n_[2] - 1, c[2] + 1); ++k)
-          for (int q = head_[index(i, j, k)]; q >= 0; q = next_[static_cast<std::size_t>(q)])
-            if ((pts[static_cast<std::size_t>(q)] - p).squaredNorm() < d2) return false;
-    return true;
+    cells_.locate(p, c);
+    return cells_.for_each_neighbour(c[0], c[1], c[2], [&](std::size_t h) {
+      for (int q = head_[h]; q >= 0; q = next_[static_cast<std::size_t>(q)])
+        if ((pts[static_cast<std::size_t>(q)] - p).squaredNorm() < d2) return false;
+      return true;
+    });
   }
 
   void insert(int id, const Eigen::Vector3d& p) {
-    int c[3];
-    locate(p, c);
-    const std::size_t h = index(c[0], c[1], c[2]);
+    const std::size_t h = cells_.index(p);
     if (next_.size() <= static_cast<std::size_t>(id)) next_.resize(static_cast<std::size_t>(id) + 1, -1);
     next_[static_cast<std::size_t>(id)] = head_[h];
     head_[h] = id;
   }
 
 private:
-  void locate(const Eigen::Vector3d& p, int c[3]) const {
-    for (int k = 0; k < 3; ++k)
-      c[k] = std::clamp(static_cast<int>(std::floor((p[k] - lo_[k]) * inv_[k])), 0, n_[k] - 1);
-  }
-  std::size_t index(int i, int j, int k) const {
-    return (static_cast<std::size_t>(i) * n_[1] + j) * n_[2] + k;
-  }
-  Eigen::Vector3d lo_;
-  int n_[3];
-  double inv_[3];
+  cell_geometry cells_;
   std::vector<int> head_, next_;
 };
 
@@ -503,19 +529,13 @@ inline point_set place_points(const region& r, const specimen_options& o, double
 /// the 27 cells around its own.
 class sphere_cells {
 public:
-  sphere_cells(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double cell) : lo_(lo) {
-    for (int k = 0; k < 3; ++k) {
-      const double e = hi[k] - lo[k];
-      n_[k] = std::max(1, static_cast<int>(std::floor(e / cell)));
-      inv_[k] = static_cast<double>(n_[k]) / e;
-    }
-    start_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2] + 1, 0);
-  }
+  sphere_cells(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double cell)
+      : cells_(lo, hi, cell, 3), start_(cells_.cell_count() + 1, 0) {}
 
   void fill(const std::vector<Eigen::Vector3d>& x) {
     cell_of_.resize(x.size());
     std::fill(start_.begin(), start_.end(), 0);
-    for (std::size_t i = 0; i < x.size(); ++i) ++start_[(cell_of_[i] = index(x[i])) + 1];
+    for (std::size_t i = 0; i < x.size(); ++i) ++start_[(cell_of_[i] = cells_.index(x[i])) + 1];
     for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
     item_.resize(x.size());
     std::vector<int> at(start_.begin(), start_.end() - 1);
@@ -526,31 +546,20 @@ public:
   template <class F>
   void for_each_pair(const std::vector<Eigen::Vector3d>& x, F&& f) const {
     for (std::size_t i = 0; i < x.size(); ++i) {
-      const std::size_t c = cell_of_[i];
-      const int ci = static_cast<int>(c / (static_cast<std::size_t>(n_[1]) * n_[2]));
-      const int cj = static_cast<int>((c / n_[2]) % n_[1]), ck = static_cast<int>(c % n_[2]);
-      for (int a = std::max(0, ci - 1); a <= std::min(n_[0] - 1, ci + 1); ++a)
-        for (int b = std::max(0, cj - 1); b <= std::min(n_[1] - 1, cj + 1); ++b)
-          for (int e = std::max(0, ck - 1); e <= std::min(n_[2] - 1, ck + 1); ++e) {
-            const std::size_t h = (static_cast<std::size_t>(a) * n_[1] + b) * n_[2] + e;
-            for (int q = start_[h]; q < start_[h + 1]; ++q) {
-              const int j = item_[static_cast<std::size_t>(q)];
-              if (j > static_cast<int>(i)) f(static_cast<int>(i), j);
-            }
-          }
+      int c[3];
+      cells_.cell_of(cell_of_[i], c);
+      cells_.for_each_neighbour(c[0], c[1], c[2], [&](std::size_t h) {
+        for (int q = start_[h]; q < start_[h + 1]; ++q) {
+          const int j = item_[static_cast<std::size_t>(q)];
+          if (j > static_cast<int>(i)) f(static_cast<int>(i), j);
+        }
+        return true;
+      });
     }
   }
 
 private:
-  std::size_t index(const Eigen::Vector3d& p) const {
-    int c[3];
-    for (int k = 0; k < 3; ++k)
-      c[k] = std::clamp(static_cast<int>(std::floor((p[k] - lo_[k]) * inv_[k])), 0, n_[k] - 1);
-    return (static_cast<std::size_t>(c[0]) * n_[1] + c[1]) * n_[2] + c[2];
-  }
-  Eigen::Vector3d lo_;
-  int n_[3];
-  double inv_[3];
+  cell_geometry cells_;
   std::vector<int> start_, item_;
   std::vector<std::size_t> cell_of_;
 };
