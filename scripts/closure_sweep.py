@@ -87,21 +87,16 @@ def plot(rows, a, png):
     groups = list(itertools.product(a.ends, a.speeds))
     fig, axes = plt.subplots(1, len(groups), figsize=(5.5 * len(groups), 4), squeeze=False)
     for ax, (ends, speed) in zip(axes[0], groups):
+        per_seed = []  # each seed's means relative to its own at the smallest dt
         for i, seed in enumerate(a.seeds):
             one = [r for r in rows if r["ends"] == ends and r["speed_m_s"] == speed and r["seed"] == seed]
             colour = f"C{i % 10}"
-            means = [sum(r["peak_MPa"] for r in one if r["dt_ratio"] == k) /
-                     sum(1 for r in one if r["dt_ratio"] == k) for k in a.ratios]
+            means = [statistics.mean(r["peak_MPa"] for r in one if r["dt_ratio"] == k) for k in a.ratios]
             ref = means[0]  # the seed's mean at the smallest dt: seeds differ by far more than dt moves them
+            per_seed.append([100 * (m / ref - 1) for m in means])
             ax.plot([r["dt_ratio"] for r in one], [100 * (r["peak_MPa"] / ref - 1) for r in one], "o",
                     color=colour, ms=4, alpha=0.6)
-            ax.plot(a.ratios, [100 * (m / ref - 1) for m in means], "-", color=colour,
-                    label=f"seed {seed} ({ref:.1f} MPa)")
-        per_seed = []  # each seed's means relative to its own at the smallest dt
-        for seed in a.seeds:
-            one = [r for r in rows if r["ends"] == ends and r["speed_m_s"] == speed and r["seed"] == seed]
-            means = [statistics.mean(r["peak_MPa"] for r in one if r["dt_ratio"] == k) for k in a.ratios]
-            per_seed.append([100 * (m / means[0] - 1) for m in means])
+            ax.plot(a.ratios, per_seed[-1], "-", color=colour, label=f"seed {seed} ({ref:.1f} MPa)")
         if len(per_seed) > 1:
             cols = list(zip(*per_seed))
             ax.errorbar(a.ratios, [statistics.mean(c) for c in cols],
