@@ -47,16 +47,22 @@ def run_one(exe, out, elements, ends, speed, ratio, seed, eps):
             "balance_holds": s["energy_balance_holds"], "steps": s["steps"], "wall_s": s["run_wall_s"]}
 
 
+def peaks_by_cell(rows, ends, speed):
+    """{(seed, dt ratio): [peak of each perturbed run, in --perturb order]} of one (ends, speed)."""
+    cell = {}
+    for r in rows:
+        if r["ends"] == ends and r["speed_m_s"] == speed:
+            cell.setdefault((r["seed"], r["dt_ratio"]), []).append(r["peak_MPa"])
+    return cell
+
+
 def ensemble_lines(rows, a):
     """What the time step does to the peak once one run's rounding scatter is averaged out:
     per seed, the mean over its perturbed runs at each dt against its mean at the smallest
     dt; then the mean of that over the seeds, with its standard error (seeds as samples)."""
     out = []
     for ends, speed in itertools.product(a.ends, a.speeds):
-        cell = {}
-        for r in rows:
-            if r["ends"] == ends and r["speed_m_s"] == speed:
-                cell.setdefault((r["seed"], r["dt_ratio"]), []).append(r["peak_MPa"])
+        cell = peaks_by_cell(rows, ends, speed)
         head = f"{ends} ends, {1e3 * speed:g} mm/s"
         residuals = [v - statistics.mean(vs) for vs in cell.values() for v in vs]
         dof = len(residuals) - len(cell)
@@ -87,14 +93,15 @@ def plot(rows, a, png):
     groups = list(itertools.product(a.ends, a.speeds))
     fig, axes = plt.subplots(1, len(groups), figsize=(5.5 * len(groups), 4), squeeze=False)
     for ax, (ends, speed) in zip(axes[0], groups):
+        cell = peaks_by_cell(rows, ends, speed)
         per_seed = []  # each seed's means relative to its own at the smallest dt
         for i, seed in enumerate(a.seeds):
-            one = [r for r in rows if r["ends"] == ends and r["speed_m_s"] == speed and r["seed"] == seed]
             colour = f"C{i % 10}"
-            means = [statistics.mean(r["peak_MPa"] for r in one if r["dt_ratio"] == k) for k in a.ratios]
+            means = [statistics.mean(cell[(seed, k)]) for k in a.ratios]
             ref = means[0]  # the seed's mean at the smallest dt: seeds differ by far more than dt moves them
             per_seed.append([100 * (m / ref - 1) for m in means])
-            ax.plot([r["dt_ratio"] for r in one], [100 * (r["peak_MPa"] / ref - 1) for r in one], "o",
+            points = [(k, v) for k in a.ratios for v in cell[(seed, k)]]
+            ax.plot([k for k, _ in points], [100 * (v / ref - 1) for _, v in points], "o",
                     color=colour, ms=4, alpha=0.6)
             ax.plot(a.ratios, per_seed[-1], "-", color=colour, label=f"seed {seed} ({ref:.1f} MPa)")
         if len(per_seed) > 1:
@@ -155,8 +162,8 @@ def main():
         return 100 * (max(values) - min(values)) / min(values)
 
     for ends, speed, seed in itertools.product(a.ends, a.speeds, a.seeds):
-        one = [r for r in rows if r["ends"] == ends and r["speed_m_s"] == speed and r["seed"] == seed]
-        base = {r["dt_ratio"]: r["peak_MPa"] for r in one if r["E_mu_perturbation"] == a.perturb[0]}
+        cell = peaks_by_cell(rows, ends, speed)
+        base = {k: cell[(seed, k)][0] for k in a.ratios}  # the runs of the first --perturb
         lo = [v for k, v in base.items() if k <= 0.3]
         head = f"{ends} ends, {1e3 * speed:g} mm/s, seed {seed}"
         if len(lo) >= 2:
@@ -166,12 +173,11 @@ def main():
         if len(a.perturb) >= 2:
             # the same run with E_mu changed by eps: how reproducible one run's peak is at all
             for ratio in a.ratios:
-                same = [r["peak_MPa"] for r in one if r["dt_ratio"] == ratio]
+                same = cell[(seed, ratio)]
                 lines.append(f"{head}, dt {ratio:g} dt_crit: {len(same)} runs with E_mu x (1 + eps), "
                              f"eps in {{{', '.join(f'{e:g}' for e in a.perturb)}}}: peaks "
                              f"{min(same):.3f}-{max(same):.3f} MPa, spread {pct(same):.2f}%.")
-            by_ratio = {ratio: [r["peak_MPa"] for r in one if r["dt_ratio"] == ratio] for ratio in a.ratios}
-            means = {k: sum(v) / len(v) for k, v in by_ratio.items()}
+            means = {k: statistics.mean(cell[(seed, k)]) for k in a.ratios}
             lines.append(f"{head}: mean peak per dt "
                          + ", ".join(f"{k:g}: {v:.3f}" for k, v in means.items())
                          + f" MPa; the means move by {pct(list(means.values())):.2f}%.")
