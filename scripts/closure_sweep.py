@@ -24,19 +24,27 @@ import itertools
 import json
 import pathlib
 import platform
+import re
 import statistics
 import subprocess
 
 
-E_MU = 1.003e11  # cylinder_compression's default --E-mu (the Voronoi lattice's calibration)
+def default_e_mu(exe):
+    """The program's own default --E-mu, read from its --help: a perturbation of 1e-12 must be
+    relative to the modulus the unperturbed runs use, not to a copy of it here."""
+    text = subprocess.run([str(exe), "--help"], check=True, capture_output=True, text=True).stdout
+    m = re.search(r"--E-mu FLOAT:POSITIVE=(\S+)", text)
+    if not m:
+        raise SystemExit(f"{exe} --help gives no default --E-mu")
+    return float(m.group(1))
 
 
-def run_one(exe, out, elements, ends, speed, ratio, seed, eps):
+def run_one(exe, out, elements, e_mu, ends, speed, ratio, seed, eps):
     d = out / (f"{ends}_{speed:g}_{ratio:g}" + (f"_s{seed}" if seed != 1 else "") + (f"_p{eps:g}" if eps else ""))
     cmd = [str(exe), "--elements", str(elements), "--seed", str(seed), "--ends", ends, "--speed", str(speed),
            "--dt-ratio", str(ratio), "--threads", "1", "--out", str(d)]
     if eps:
-        cmd += ["--E-mu", repr(E_MU * (1 + eps))]
+        cmd += ["--E-mu", repr(e_mu * (1 + eps))]
     if not (d / "summary.json").exists():  # an interrupted sweep resumes where it stopped
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     s = json.loads((d / "summary.json").read_text())
@@ -142,7 +150,8 @@ def main():
     exe = pathlib.Path(a.build) / "examples" / "cylinder_compression"
     cases = list(itertools.product(a.ends, a.speeds, a.ratios, a.seeds, a.perturb))
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
-        rows = list(pool.map(lambda c: run_one(exe, out, a.elements, *c), cases))
+        e_mu = default_e_mu(exe)
+        rows = list(pool.map(lambda c: run_one(exe, out, a.elements, e_mu, *c), cases))
     with open(out / "closure_sweep.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
