@@ -78,7 +78,10 @@ DBM_INLINE T damage_law(const mixed_mode_state<T>& m, bool& cut) {
   const T open = select(m.opening > m.elastic_limit, m.opening, m.elastic_limit);
   const T R = T(1) / (open * s.N);
   const T softened = m.elastic_limit * (s.N * R) * kernel_exp(T(-excess * (s.P * (open * R))));
-  return select(excess > T(0), softened, T(1));
+  // delta~_e / delta~ <= 1 and the exponential <= 1, but their rounded product can be
+  // 1 + 1 ulp just past the limit: bound it (a NaN stays a NaN: the comparison is false).
+  const T bounded = select(softened > T(1), T(1), softened);
+  return select(excess > T(0), bounded, T(1));
 }
 
 /// The damage stage: one step of the law from (1 - D, broken): initiation
