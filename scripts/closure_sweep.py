@@ -11,7 +11,9 @@ error and the spread of the peak between dt ratios.
 --perturb EPS... reruns each case with E_mu x (1 + EPS): a change far below anything
 physical (1e-12 moves the elastic response by 1e-12), which measures how far the peak
 of one run is reproducible at all, i.e. the floor below which a difference between time
-steps says nothing. --seeds gives the same comparison on other lattices.
+steps says nothing. --seeds gives the same comparison on other lattices. --previous CSV takes
+the cases an earlier sweep measured from its CSV, so that a sweep grows by seeds without
+rerunning them.
 
   scripts/closure_sweep.py --build build-rel --elements 600 --out results/closure_sweep
   scripts/closure_sweep.py --build build-rel --ends free --ratios 0.05 0.3 \
@@ -39,8 +41,34 @@ def default_e_mu(exe):
     return float(m.group(1))
 
 
-def run_one(exe, out, elements, e_mu, ends, speed, ratio, seed, eps):
+def case_key(ends, speed, ratio, seed, eps):
+    return (ends, float(speed), float(ratio), int(seed), float(eps))
+
+
+def read_previous(path, elements):
+    """{case key: row} of an earlier sweep's CSV (its own output, or the copy kept under docs/img),
+    so that a sweep can grow by seeds without its earlier runs' directories; rows of another
+    lattice size are refused."""
+    rows = {}
+    with open(path, newline="") as f:
+        for r in csv.DictReader(f):
+            if int(r["elements"]) != elements:
+                raise SystemExit(f"{path}: a row of {r['elements']} elements, this sweep has {elements}")
+            row = {"ends": r["ends"], "speed_m_s": float(r["speed_m_s"]), "dt_ratio": float(r["dt_ratio"]),
+                   "seed": int(r["seed"]), "E_mu_perturbation": float(r["E_mu_perturbation"]),
+                   "elements": int(r["elements"]), "peak_MPa": float(r["peak_MPa"]),
+                   "peak_strain": float(r["peak_strain"]), "completed": r["completed"] == "True",
+                   "max_energy_error": float(r["max_energy_error"]), "balance_holds": r["balance_holds"] == "True",
+                   "steps": int(r["steps"]), "wall_s": float(r["wall_s"])}
+            rows[case_key(row["ends"], row["speed_m_s"], row["dt_ratio"], row["seed"], row["E_mu_perturbation"])] = row
+    return rows
+
+
+def run_one(exe, out, elements, e_mu, ends, speed, ratio, seed, eps, previous=None):
     d = out / (f"{ends}_{speed:g}_{ratio:g}" + (f"_s{seed}" if seed != 1 else "") + (f"_p{eps:g}" if eps else ""))
+    key = case_key(ends, speed, ratio, seed, eps)
+    if previous and key in previous and not (d / "summary.json").exists():
+        return previous[key]  # measured by an earlier sweep, kept in its CSV
     cmd = [str(exe), "--elements", str(elements), "--seed", str(seed), "--ends", ends, "--speed", str(speed),
            "--dt-ratio", str(ratio), "--threads", "1", "--out", str(d)]
     if eps:
@@ -144,6 +172,8 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--out", default="results/closure_sweep")
     ap.add_argument("--plot", help="PNG: the peak against dt / dt_crit, each run a point, each seed's mean a line")
+    ap.add_argument("--previous", help="CSV of an earlier sweep of the same size: its cases are taken from it "
+                                       "instead of being run again (a run directory under --out still wins)")
     a = ap.parse_args()
     out = pathlib.Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -151,7 +181,8 @@ def main():
     cases = list(itertools.product(a.ends, a.speeds, a.ratios, a.seeds, a.perturb))
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
         e_mu = default_e_mu(exe)
-        rows = list(pool.map(lambda c: run_one(exe, out, a.elements, e_mu, *c), cases))
+        previous = read_previous(a.previous, a.elements) if a.previous else None
+        rows = list(pool.map(lambda c: run_one(exe, out, a.elements, e_mu, *c, previous), cases))
     with open(out / "closure_sweep.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
