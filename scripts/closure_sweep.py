@@ -31,6 +31,10 @@ import statistics
 import subprocess
 
 
+# How far the peak may move between 0.05 and 0.3 dt_crit (the closure's acceptance target).
+TARGET_PERCENT = {"free": 1.0, "clamped": 3.0}
+
+
 def default_e_mu(exe):
     """The program's own default --E-mu, read from its --help: a perturbation of 1e-12 must be
     relative to the modulus the unperturbed runs use, not to a copy of it here."""
@@ -127,7 +131,7 @@ def plot(rows, a, png):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     groups = list(itertools.product(a.ends, a.speeds))
-    fig, axes = plt.subplots(1, len(groups), figsize=(5.5 * len(groups), 4), squeeze=False)
+    fig, axes = plt.subplots(1, len(groups), figsize=(7.5 * len(groups), 4), squeeze=False)
     for ax, (ends, speed) in zip(axes[0], groups):
         cell = peaks_by_cell(rows, ends, speed)
         per_seed = []  # each seed's means relative to its own at the smallest dt
@@ -145,7 +149,8 @@ def plot(rows, a, png):
             ax.errorbar(a.ratios, [statistics.mean(c) for c in cols],
                         yerr=[statistics.stdev(c) / len(c) ** 0.5 for c in cols], color="k", lw=2, capsize=3,
                         label="mean over seeds +- standard error")
-        ax.axhspan(-1, 1, color="0.9", zorder=0, label="+-1%")
+        band = TARGET_PERCENT[ends]
+        ax.axhspan(-band, band, color="0.9", zorder=0, label=f"+-{band:g}% (the target)")
         ax.set_xlabel("dt / dt_crit")
         ax.set_ylabel(f"peak against the seed's mean at dt {a.ratios[0]:g} dt_crit (%)")
         n = len(a.perturb)
@@ -153,7 +158,7 @@ def plot(rows, a, png):
                      + (f"\n(points: {n} runs per dt, E_mu x (1 + eps), eps <= {max(a.perturb):g})" if n > 1 else ""),
                      fontsize=9)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1))
     fig.tight_layout()
     fig.savefig(png, dpi=120)
     print(f"wrote {png}")
