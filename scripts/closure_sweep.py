@@ -13,7 +13,8 @@ physical (1e-12 moves the elastic response by 1e-12), which measures how far the
 of one run is reproducible at all, i.e. the floor below which a difference between time
 steps says nothing. --seeds gives the same comparison on other lattices. --previous CSV takes
 the cases an earlier sweep measured from its CSV, so that a sweep grows by seeds without
-rerunning them.
+rerunning them; its rows are taken as they are, so it belongs with the program version (and
+calibration) that wrote them: after a change of the model, rerun instead.
 
   scripts/closure_sweep.py --build build-rel --elements 600 --out results/closure_sweep
   scripts/closure_sweep.py --build build-rel --ends free --ratios 0.05 0.3 \
