@@ -1,7 +1,7 @@
 // What the machine gives the beam loop: its clock and its floating-point
 // multiply throughput, so that a loop's ns per beam can be read as cycles per
 // beam and set against the multiplies the compiled loop issues
-// (scripts/loop_mix.py, docs/performance.md "What bounds the beam loop").
+// (scripts/loop_mix.py, docs/performance.md "What bounds the beam loop, counted").
 // Wall time, not CPU time: run it on an idle machine.
 //
 //   BM_clock: a chain of dependent 64-bit integer additions (one cycle each on

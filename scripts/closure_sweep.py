@@ -50,6 +50,19 @@ def case_key(ends, speed, ratio, seed, eps):
     return (ends, float(speed), float(ratio), int(seed), float(eps))
 
 
+def parse_cell(text):
+    """A value of this script's own CSV back to what it was: the csv module wrote bools as
+    True/False, ints without a point and floats by repr (always with a point or an exponent)."""
+    if text in ("True", "False"):
+        return text == "True"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
 def read_previous(path, elements):
     """{case key: row} of an earlier sweep's CSV (its own output, or the copy kept under docs/img),
     so that a sweep can grow by seeds without its earlier runs' directories; rows of another
@@ -57,28 +70,24 @@ def read_previous(path, elements):
     rows = {}
     with open(path, newline="") as f:
         for r in csv.DictReader(f):
-            if int(r["elements"]) != elements:
-                raise SystemExit(f"{path}: a row of {r['elements']} elements, this sweep has {elements}")
-            row = {"ends": r["ends"], "speed_m_s": float(r["speed_m_s"]), "dt_ratio": float(r["dt_ratio"]),
-                   "seed": int(r["seed"]), "E_mu_perturbation": float(r["E_mu_perturbation"]),
-                   "elements": int(r["elements"]), "peak_MPa": float(r["peak_MPa"]),
-                   "peak_strain": float(r["peak_strain"]), "completed": r["completed"] == "True",
-                   "max_energy_error": float(r["max_energy_error"]), "balance_holds": r["balance_holds"] == "True",
-                   "steps": int(r["steps"]), "wall_s": float(r["wall_s"])}
+            row = {k: parse_cell(v) for k, v in r.items()}
+            if row["elements"] != elements:
+                raise SystemExit(f"{path}: a row of {row['elements']} elements, this sweep has {elements}")
             rows[case_key(row["ends"], row["speed_m_s"], row["dt_ratio"], row["seed"], row["E_mu_perturbation"])] = row
     return rows
 
 
 def run_one(exe, out, elements, e_mu, ends, speed, ratio, seed, eps, previous=None):
     d = out / (f"{ends}_{speed:g}_{ratio:g}" + (f"_s{seed}" if seed != 1 else "") + (f"_p{eps:g}" if eps else ""))
+    done = (d / "summary.json").exists()  # an interrupted sweep resumes where it stopped
     key = case_key(ends, speed, ratio, seed, eps)
-    if previous and key in previous and not (d / "summary.json").exists():
+    if not done and previous and key in previous:
         return previous[key]  # measured by an earlier sweep, kept in its CSV
     cmd = [str(exe), "--elements", str(elements), "--seed", str(seed), "--ends", ends, "--speed", str(speed),
            "--dt-ratio", str(ratio), "--threads", "1", "--out", str(d)]
     if eps:
         cmd += ["--E-mu", repr(e_mu * (1 + eps))]
-    if not (d / "summary.json").exists():  # an interrupted sweep resumes where it stopped
+    if not done:
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     s = json.loads((d / "summary.json").read_text())
     return {"ends": ends, "speed_m_s": speed, "dt_ratio": ratio, "seed": seed, "E_mu_perturbation": eps,

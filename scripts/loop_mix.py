@@ -13,7 +13,7 @@ With the loop's measured ns per beam, the clock and the pipes' throughputs
 the multiply/FMA pipes and the divider would need at their throughput.
 default REGEX: the full model's fused loop in double (update_beams_over<model<15u, ...>,
 fused_loop, true, double, double>), the default loop of an AVX-512 build.
-Needs binutils' objdump. docs/performance.md, "What bounds the beam loop".
+Needs binutils' objdump. docs/performance.md, "What bounds the beam loop, counted".
 """
 import argparse
 import re
@@ -41,8 +41,9 @@ def loops(asm, min_instructions):
     out = []
     for k, (addr, op, arg) in enumerate(ins):
         m = re.match(r"([0-9a-f]+)\b", arg)
-        if op.startswith("j") and m and int(m.group(1), 16) < addr:
-            body = [x for x in ins[: k + 1] if x[0] >= int(m.group(1), 16)]
+        target = int(m.group(1), 16) if m else None
+        if op.startswith("j") and target is not None and target < addr:
+            body = [x for x in ins[: k + 1] if x[0] >= target]
             if len(body) >= min_instructions:
                 out.append((body[0][0], addr, body))
     return out
@@ -79,9 +80,9 @@ def main():
             counts = {name: sum(1 for _, op, _ in body if rx.match(op)) for name, rx in CLASSES}
             gathered = sum(lanes(arg) for _, op, arg in body if op.startswith("vgather"))
             stack = sum(1 for _, _, arg in body if "(%rsp)" in arg or "(%rbp)" in arg)
-            beams = gathered / VALUES_GATHERED_PER_BEAM
             if not gathered:
                 continue  # a peeled or cold part; the beam loop is the one that gathers
+            beams = gathered / VALUES_GATHERED_PER_BEAM
             print(f"  loop {first:x}-{last:x}: {len(body)} instructions; "
                   + ", ".join(f"{n} {c}" for n, c in counts.items())
                   + f"; stack accesses {stack}; {gathered} lanes gathered"
