@@ -53,11 +53,11 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_
     "all | dbm::effect::damage_factor|double|dbm::fused_loop|1"
     "all | dbm::effect::printed_closure | dbm::effect::smooth_closure|double|dbm::fused_loop|1"
     "all | dbm::effect::energy_conjugate|double|dbm::fused_loop|1"
-    "all | dbm::effect::energy_conjugate|float|dbm::staged_loop<128>|3"
+    "all | dbm::effect::energy_conjugate|float|dbm::staged_loop<128>|6"
     "all | dbm::effect::friction|double|dbm::fused_loop|1"
-    "all | dbm::effect::friction|float|dbm::staged_loop<128>|3"
-    "none|double|dbm::staged_loop<128>|2" "all|double|dbm::staged_loop<128>|3"
-    "all|float|dbm::staged_loop<128>|3")
+    "all | dbm::effect::friction|float|dbm::staged_loop<128>|6"
+    "none|double|dbm::staged_loop<128>|3" "all|double|dbm::staged_loop<128>|6"
+    "all|float|dbm::staged_loop<128>|6" "all|double|dbm::staged_loop<128, 4>|8")
   set(index 0)
   foreach(case IN LISTS DBM_VECTORISE_CASES)
     string(REGEX MATCH "^(.*)\\|(double|float)\\|(.*)\\|([0-9])$" matched "${case}")

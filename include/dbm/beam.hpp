@@ -342,17 +342,21 @@ DBM_INLINE void tilt(const T* a, const T* ex, const T* ey, const T* ez, T& theta
 ///  - bending angles and slopes: tilt() of each end axis.
 /// Covariant under a global rotation at every step: a rigid motion gives zero
 /// deformation to rounding.  Angles wrap at +-pi.
+///
+/// Written as two halves, so that a loop over many beams may run them as two
+/// loops (fewer values live in each: staged_loop, beam_arrays.hpp) with the
+/// same arithmetic: kinematics_frame (chord, frame, torsion, and the two end
+/// axes) and kinematics_tilts (the ends' bending angles and slopes from them).
 template <class T>
-DBM_INLINE beam_kinematics<T> kinematics(const T& L0, const T* r1, const T* r2, const T* x1,
-                                         const T* q1, const T* x2, const T* q2) {
-  beam_kinematics<T> k;
+DBM_INLINE void kinematics_frame(const T& L0, const T* r1, const T* r2, const T* x1, const T* q1,
+                                 const T* x2, const T* q2, beam_kinematics<T>& k, T* a1, T* a2) {
   T* ex = k.ex;
   DBM_UNROLL for (int c = 0; c < 3; ++c) ex[c] = x2[c] - x1[c];
   k.L = kernel_sqrt(T(ex[0] * ex[0] + ex[1] * ex[1] + ex[2] * ex[2]));
   k.inv_L = T(1) / k.L;
   DBM_UNROLL for (int c = 0; c < 3; ++c) ex[c] *= k.inv_L;
   k.elongation = k.L - L0;
-  T a1[3], u1[3], a2[3], u2[3];
+  T u1[3], u2[3];
   end_axes(q1, r1[0], r1[1], r1[2], r1[3], a1, u1);
   end_axes(q2, r2[0], r2[1], r2[2], r2[3], a2, u2);
   T v1[3], v2[3];
@@ -382,8 +386,23 @@ DBM_INLINE beam_kinematics<T> kinematics(const T& L0, const T* r1, const T* r2, 
   k.ez[0] = ex[1] * ey[2] - ex[2] * ey[1];
   k.ez[1] = ex[2] * ey[0] - ex[0] * ey[2];
   k.ez[2] = ex[0] * ey[1] - ex[1] * ey[0];
-  tilt(a1, ex, ey, k.ez, k.theta_y1, k.theta_z1, k.slopes.a_y, k.slopes.a_z);
-  tilt(a2, ex, ey, k.ez, k.theta_y2, k.theta_z2, k.slopes.b_y, k.slopes.b_z);
+}
+
+/// The second half of stage 1: tilt() of each end axis in k's frame.
+template <class T>
+DBM_INLINE void kinematics_tilts(const T* a1, const T* a2, beam_kinematics<T>& k) {
+  tilt(a1, k.ex, k.ey, k.ez, k.theta_y1, k.theta_z1, k.slopes.a_y, k.slopes.a_z);
+  tilt(a2, k.ex, k.ey, k.ez, k.theta_y2, k.theta_z2, k.slopes.b_y, k.slopes.b_z);
+}
+
+/// Stage 1 whole: both halves.
+template <class T>
+DBM_INLINE beam_kinematics<T> kinematics(const T& L0, const T* r1, const T* r2, const T* x1,
+                                         const T* q1, const T* x2, const T* q2) {
+  beam_kinematics<T> k;
+  T a1[3], a2[3];
+  kinematics_frame(L0, r1, r2, x1, q1, x2, q2, k, a1, a2);
+  kinematics_tilts(a1, a2, k);
   return k;
 }
 

@@ -131,12 +131,16 @@ struct beam_load_arrays {
 
 /// How update_beams runs its loop over beams (both give the same bits):
 ///  - fused_loop: one loop, beam_step per beam (every stage in one body);
-///  - staged_loop<B>: per block of B beams, one loop per stage (kinematics;
-///    damage and closure; world loads), the kinematics kept in block arrays
-///    between them: fewer values live at once in each loop, which matters with
-///    16 vector registers (AVX2) more than with 32 (AVX-512).
-/// default_loop is the one measured faster for the target's vector width
-/// (docs/performance.md).
+///  - staged_loop<B>: per block of B beams, one loop per stage and part of a
+///    stage (stage 1's two halves; the openings, the mixed mode and the law of
+///    stages 3-4; world loads), what one loop passes the next kept in block
+///    arrays: fewer values live at once in each loop, hence fewer spills.
+/// Both give the same bits compiled without contraction of a * b + c into
+/// FMAs; with it (GCC's default) they round differently where the compiler
+/// contracts across a stage's boundary, at the last bit.  The staged loop is
+/// the faster with damage on both widths (docs/performance.md); default_loop is
+/// staged on AVX2 and fused on AVX-512, where every result of docs/ was
+/// computed, so that those are reproduced to the bit.
 struct fused_loop {};
 /// Skip > 0: the damage stage is skipped, at run time, for every run of Skip
 /// consecutive beams of a block that are all undamaged, free of closure
@@ -157,14 +161,19 @@ using default_loop = staged_loop<128>;
 
 namespace detail {
 
-// The kinematics a later stage reads, as block arrays (name, member of beam_kinematics).
-#define DBM_DETAIL_KINEMATICS_FIELDS(X)                                                       \
+// The kinematics a later stage reads, as block arrays (name, member of
+// beam_kinematics), by the half of stage 1 that writes them.
+#define DBM_DETAIL_FRAME_FIELDS(X)                                                            \
   X(L, L) X(inv_L, inv_L) X(elongation, elongation)                                           \
   X(ex0, ex[0]) X(ex1, ex[1]) X(ex2, ex[2]) X(ey0, ey[0]) X(ey1, ey[1]) X(ey2, ey[2])         \
-  X(ez0, ez[0]) X(ez1, ez[1]) X(ez2, ez[2])                                                   \
+  X(ez0, ez[0]) X(ez1, ez[1]) X(ez2, ez[2]) X(theta_t, theta_t)
+#define DBM_DETAIL_TILT_FIELDS(X)                                                             \
   X(theta_y1, theta_y1) X(theta_z1, theta_z1) X(theta_y2, theta_y2) X(theta_z2, theta_z2)     \
-  X(theta_t, theta_t) X(a_y, slopes.a_y) X(b_y, slopes.b_y) X(a_z, slopes.a_z) X(b_z, slopes.b_z)
+  X(a_y, slopes.a_y) X(b_y, slopes.b_y) X(a_z, slopes.a_z) X(b_z, slopes.b_z)
+#define DBM_DETAIL_KINEMATICS_FIELDS(X) DBM_DETAIL_FRAME_FIELDS(X) DBM_DETAIL_TILT_FIELDS(X)
 
+/// The values the stages of staged_loop pass each other, for a block of B
+/// beams: the kinematics, and what passes between the parts of a stage.
 template <class T, std::size_t B>
 struct kinematics_block {
 #define DBM_DETAIL_DECLARE(name, member) T name[B];
@@ -172,10 +181,37 @@ struct kinematics_block {
 #undef DBM_DETAIL_DECLARE
   T s_N[B], s_t[B], N_add[B], w_c[B];
   T F_t_y[B], F_t_z[B];  // effect::friction only
-  DBM_INLINE void store(std::size_t i, const beam_kinematics<T>& k) {
+  T a1_0[B], a1_1[B], a1_2[B], a2_0[B], a2_1[B], a2_2[B];  // the end axes, between the halves of stage 1
 #define DBM_DETAIL_STORE(name, member) name[i] = k.member;
-    DBM_DETAIL_KINEMATICS_FIELDS(DBM_DETAIL_STORE)
+#define DBM_DETAIL_LOAD(name, member) k.member = name[i];
+  DBM_INLINE void store_frame(std::size_t i, const beam_kinematics<T>& k, const T* a1, const T* a2) {
+    DBM_DETAIL_FRAME_FIELDS(DBM_DETAIL_STORE)
+    a1_0[i] = a1[0], a1_1[i] = a1[1], a1_2[i] = a1[2], a2_0[i] = a2[0], a2_1[i] = a2[1], a2_2[i] = a2[2];
+  }
+  DBM_INLINE void load_frame(std::size_t i, beam_kinematics<T>& k, T* a1, T* a2) const {
+    DBM_DETAIL_FRAME_FIELDS(DBM_DETAIL_LOAD)
+    a1[0] = a1_0[i], a1[1] = a1_1[i], a1[2] = a1_2[i], a2[0] = a2_0[i], a2[1] = a2_1[i], a2[2] = a2_2[i];
+  }
+  DBM_INLINE void store_tilts(std::size_t i, const beam_kinematics<T>& k) { DBM_DETAIL_TILT_FIELDS(DBM_DETAIL_STORE) }
+#undef DBM_DETAIL_LOAD
 #undef DBM_DETAIL_STORE
+  // The openings, between openings_stage and mixed_stage (all of pseudo_mode_openings).
+  T o_I[B], o_sb[B], o_t[B], o_II[B], o_K_II[B];
+  DBM_INLINE void store_openings(std::size_t i, const pseudo_mode_openings<T>& o) {
+    o_I[i] = o.opening_I, o_sb[i] = o.delta_sb, o_t[i] = o.delta_t, o_II[i] = o.opening_II, o_K_II[i] = o.K_II;
+  }
+  DBM_INLINE pseudo_mode_openings<T> load_openings(std::size_t i) const {
+    return pseudo_mode_openings<T>{o_I[i], o_sb[i], o_t[i], o_II[i], o_K_II[i]};
+  }
+  // The mixed mode, between mixed_stage and law_stage (all of mixed_mode_state).
+  T m_opening[B], m_stiffness[B], m_elastic_limit[B], m_energy[B], m_energy_I[B], m_energy_II[B];
+  DBM_INLINE void store_mixed(std::size_t i, const mixed_mode_state<T>& m) {
+    m_opening[i] = m.opening, m_stiffness[i] = m.stiffness, m_elastic_limit[i] = m.elastic_limit;
+    m_energy[i] = m.fracture_energy, m_energy_I[i] = m.fracture_energy_I, m_energy_II[i] = m.fracture_energy_II;
+  }
+  DBM_INLINE mixed_mode_state<T> load_mixed(std::size_t i) const {
+    return mixed_mode_state<T>{m_opening[i], m_stiffness[i], m_elastic_limit[i],
+                               m_energy[i],  m_energy_I[i],  m_energy_II[i]};
   }
   DBM_INLINE beam_kinematics<T> load(std::size_t i) const {
     beam_kinematics<T> k;
@@ -311,12 +347,24 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
     detail::kinematics_block<T, B> blk;
     for (std::size_t first = begin; first < end; first += B) {
       const std::size_t n = end - first < B ? end - first : B;
+      // Stage 1 in its two halves (kinematics_frame, kinematics_tilts), a loop each.
       DBM_DETAIL_INDEPENDENT
       for (std::size_t i = 0; i < n; ++i) {
         const std::size_t k = first + i;
         DBM_DETAIL_LOAD_CONSTANTS(k);
         DBM_DETAIL_GATHER_ELEMENTS(k);
-        blk.store(i, detail::kinematics_of(c, x1, q1, x2, q2));
+        beam_kinematics<T> kin;
+        T a1[3], a2[3];
+        detail::kinematics_frame_of(c, x1, q1, x2, q2, kin, a1, a2);
+        blk.store_frame(i, kin, a1, a2);
+      }
+      DBM_DETAIL_INDEPENDENT
+      for (std::size_t i = 0; i < n; ++i) {
+        beam_kinematics<T> kin;
+        T a1[3], a2[3];
+        blk.load_frame(i, kin, a1, a2);
+        detail::kinematics_tilts(a1, a2, kin);
+        blk.store_tilts(i, kin);
       }
       if constexpr (Model::damage) {
         // Runs of W beams (the whole block when the loop or the model does not skip).
@@ -351,13 +399,34 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
             }
             continue;
           }
+          // damage_stage in its three parts (openings_stage, mixed_stage,
+          // law_stage), a loop each.
+          DBM_DETAIL_INDEPENDENT
+          for (std::size_t i = r0; i < r1; ++i) {
+            const std::size_t k = first + i;
+            DBM_DETAIL_LOAD_CONSTANTS(k);
+            beam_step_result<T> r;
+            detail::openings_stage<Model>(c, blk.load(i), r);
+            blk.store_openings(i, r.openings);
+          }
+          DBM_DETAIL_INDEPENDENT
+          for (std::size_t i = r0; i < r1; ++i) {
+            const std::size_t k = first + i;
+            DBM_DETAIL_LOAD_CONSTANTS(k);
+            beam_step_result<T> r;
+            r.openings = blk.load_openings(i);
+            detail::mixed_stage<Model>(c, r);
+            blk.store_mixed(i, r.mixed);
+          }
           DBM_DETAIL_INDEPENDENT
           for (std::size_t i = r0; i < r1; ++i) {
             const std::size_t k = first + i;
             DBM_DETAIL_LOAD_CONSTANTS(k);
             DBM_DETAIL_LOAD_BEAM_STATE;
             beam_step_result<T> r;
-            const load_factors<T> g = detail::damage_stage<Model>(c, s, blk.load(i), r);
+            r.mixed = blk.load_mixed(i);
+            // (The closure in a loop of its own measured no faster: docs/performance.md.)
+            const load_factors<T> g = detail::law_stage<Model>(c, s, blk.load(i), r);
             DBM_BEAM_DAMAGE_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
             if constexpr (Model::onset_closure) {
               DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_STORE_STATE)

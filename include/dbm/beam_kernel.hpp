@@ -371,6 +371,13 @@ DBM_INLINE beam_kinematics<T> kinematics_of(const beam_constants<T>& c, const T*
   const T r1[4] = {c.r1w, c.r1x, c.r1y, c.r1z}, r2[4] = {c.r2w, c.r2x, c.r2y, c.r2z};
   return kinematics(c.L0, r1, r2, x1, q1, x2, q2);
 }
+/// The first half of kinematics_of (kinematics_frame); kinematics_tilts completes it.
+template <class T>
+DBM_INLINE void kinematics_frame_of(const beam_constants<T>& c, const T* x1, const T* q1, const T* x2,
+                                    const T* q2, beam_kinematics<T>& k, T* a1, T* a2) {
+  const T r1[4] = {c.r1w, c.r1x, c.r1y, c.r1z}, r2[4] = {c.r2w, c.r2x, c.r2y, c.r2z};
+  kinematics_frame(c.L0, r1, r2, x1, q1, x2, q2, k, a1, a2);
+}
 
 template <class T>
 DBM_INLINE section_stiffness<T> stiffness_of(const beam_constants<T>& c) {
@@ -499,11 +506,13 @@ namespace detail {
 /// times the undamaged stored energy, split into its axial (I*) and transverse
 /// (II*) parts), then the degraded forces (eq 1) and the closure when
 /// compressed (eq 13-14) as factors.  Advances s; the intermediate values into r.
+/// Written as three parts, so that a loop over many beams may run them as
+/// three loops with the same arithmetic (staged_loop, beam_arrays.hpp):
+/// openings_stage (the pseudo-mode openings, into r), mixed_stage (their mixed
+/// mode, into r) and law_stage (the rest, from r.mixed).
 template <class Model, class T>
-DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T>& s,
-                                        const beam_kinematics<T>& k, beam_step_result<T>& r) {
+DBM_INLINE void openings_stage(const beam_constants<T>& c, const beam_kinematics<T>& k, beam_step_result<T>& r) {
   using std::abs;
-  load_factors<T> out;
   if constexpr (Model::damage) {
     const section_stiffness<T> stiff = stiffness_of(c);
     const pseudo_mode_constants<T> mc = mode_constants_of(c);
@@ -511,7 +520,6 @@ DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T
       r.openings = energy_conjugate_modes<Model::mode_II, Model::torsion>(
           mc, stiff.EA_L0, stiff.EI2_L0, stiff.GJ_L0, k.elongation, k.theta_y1, k.theta_z1,
           k.theta_y2, k.theta_z2, k.theta_t);
-      r.mixed = mixed_mode<true>(mc, r.openings);
     } else {
       const beam_local_forces<T> f0 = undamaged_forces(stiff, k);
       T delta_sb(0), theta_t(0);
@@ -534,8 +542,30 @@ DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T
       const T bending_force =
           T(0.5) * (kernel_sqrt(T(my1 * my1 + mz1 * mz1)) + kernel_sqrt(T(my2 * my2 + mz2 * mz2)));
       r.openings = pseudo_modes(mc, k.elongation, delta_sb, theta_t, shear_force, bending_force);
-      r.mixed = mixed_mode(mc, r.openings);
     }
+  } else {
+    (void)c, (void)k, (void)r;
+  }
+}
+
+/// The mixed mode of r.openings (eq 11-12), into r.mixed.
+template <class Model, class T>
+DBM_INLINE void mixed_stage(const beam_constants<T>& c, beam_step_result<T>& r) {
+  if constexpr (Model::damage) {
+    r.mixed = mixed_mode<Model::energy_conjugate>(mode_constants_of(c), r.openings);
+  } else {
+    (void)c, (void)r;
+  }
+}
+
+/// The last part of damage_stage, from r.mixed (mixed_stage): the law (eq
+/// 2-4) and its dissipation, the degraded factors, the closure.
+template <class Model, class T>
+DBM_INLINE load_factors<T> law_stage(const beam_constants<T>& c, beam_state<T>& s, const beam_kinematics<T>& k,
+                                     beam_step_result<T>& r) {
+  load_factors<T> out;
+  if constexpr (Model::damage) {
+    const section_stiffness<T> stiff = stiffness_of(c);
     const T omd_before = s.one_minus_D;
     T omd = omd_before;
     bool broken = s.broken != T(0);
@@ -591,6 +621,15 @@ DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T
     (void)c, (void)s, (void)k, (void)r;
   }
   return out;
+}
+
+/// Stages 3-4 whole: its three parts.
+template <class Model, class T>
+DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T>& s,
+                                        const beam_kinematics<T>& k, beam_step_result<T>& r) {
+  openings_stage<Model>(c, k, r);
+  mixed_stage<Model>(c, r);
+  return law_stage<Model>(c, s, k, r);
 }
 
 /// The run-time skip of the damage stage (staged_loop<B, W>, beam_arrays.hpp):

@@ -10,7 +10,9 @@ execute_process(
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "compilation failed:\n${report}")
 endif()
-# Each loop of update_beams (LOOPS of them: 1 fused, 2 or 3 staged) must be
+# Each loop of update_beams (LOOPS of them: 1 fused; staged: stage 1's two
+# halves and the loads, plus, with damage, the openings, the mixed mode and the
+# law, plus, with the run-time skip, its test and its short path) must be
 # reported vectorised, at its own line.
 string(REGEX MATCHALL "beam_arrays\\.hpp:[0-9]+:[0-9]+: optimized: loop vectorized" hits "${report}")
 list(REMOVE_DUPLICATES hits)
