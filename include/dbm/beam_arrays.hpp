@@ -153,7 +153,13 @@ struct staged_loop {
   static constexpr std::size_t block = Block;
   static constexpr std::size_t skip = Skip;
 };
-#if defined(__AVX512F__)
+// A program may choose its own: -DDBM_DEFAULT_LOOP='dbm::staged_loop<128>'
+// makes an AVX-512 build 11% (double) to 20% (float) faster in the beam loop,
+// at the price of the last bit.  Set it for every translation unit of the
+// program alike (the integrator's inline functions depend on it).
+#if defined(DBM_DEFAULT_LOOP)
+using default_loop = DBM_DEFAULT_LOOP;
+#elif defined(__AVX512F__)
 using default_loop = fused_loop;
 #else
 using default_loop = staged_loop<128>;
