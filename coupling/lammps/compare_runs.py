@@ -52,8 +52,16 @@ def main():
             failures.append(f"{r}: {s['inconsistent_slots']} inconsistent beam slots")
         if s["ranks"] > 1 and s.get("drift_m_s", 0) != 0 and s.get("migrated_elements", 0) == 0:
             failures.append(f"{r}: no atom migrated between ranks: the test does not exercise migration")
+        # The coupling keeps its batch of beams while the atoms do not change,
+        # and rebuilds it when they do: both paths must have run.
+        steps = s.get("steps", 0)
+        rebuilds = s.get("batch_rebuilds")
+        if rebuilds is not None and not (1 <= rebuilds < steps):
+            failures.append(f"{r}: {rebuilds} batch rebuilds in {steps} steps: the kept batch was not used")
+        if rebuilds is not None and s.get("migrated_elements", 0) > 0 and rebuilds < 2:
+            failures.append(f"{r}: atoms migrated but the batch was built only once")
         measured[str(r)] = {"ranks": s["ranks"], "migrated_elements": s.get("migrated_elements"),
-                            "ns_per_atom_step": s.get("ns_per_atom_step")}
+                            "ns_per_atom_step": s.get("ns_per_atom_step"), "batch_rebuilds": rebuilds}
         if r == first:
             continue
         for f in ("stress_strain.csv", "final_state.bin"):

@@ -94,7 +94,12 @@ public:
   beam_coupling(const beam_coupling&) = delete;
   beam_coupling& operator=(const beam_coupling&) = delete;
 
-  void command(const std::string& c) { lammps::command(lmp_, c); }
+  /// Any command may change the atoms or their slots: the next step rebuilds
+  /// its batch of beams from the slots.
+  void command(const std::string& c) {
+    batch_valid_ = false;
+    lammps::command(lmp_, c);
+  }
 
   /// Per-atom storage: the quaternion (ghost yes: the partner's orientation is
   /// read from ghosts) and max_beams slots (ghost no: only owners evaluate).
@@ -111,6 +116,7 @@ public:
   /// The orientation starts at the identity.
   void create_elements(const std::vector<Eigen::Vector3d>& position, const std::vector<double>& mass,
                        const std::vector<double>& inertia, const std::vector<int>& type) {
+    batch_valid_ = false;
     const std::size_t n = position.size();
     if (n < 2 || mass.size() != n || inertia.size() != n || type.size() != n)
       throw parameter_error("elements", double(n), ">= 2, with as many masses, inertias and types");
@@ -153,6 +159,7 @@ public:
   /// and the beams were made in that orientation (make_damaging_beam(i, j, ...)
   /// with i < j): the canonical one, lower tag first.
   void assign_beams(const std::vector<damaging_beam<double>>& beams) {
+    batch_valid_ = false;
     if (slots_ == 0) throw parameter_error("slots", 0.0, ">= 1", ": call define_storage() first");
     std::vector<int> degree(natoms_, 0);
     std::vector<int> slot_i(beams.size()), slot_j(beams.size());
@@ -329,6 +336,9 @@ public:
   /// set-up of each run): a beam with both atoms local counts once, one split
   /// between two ranks once on each.
   long evaluations() const { return evaluations_; }
+  /// Callbacks on this rank that rebuilt the batch of beams from the slots
+  /// (the others reused the last step's: the atoms had not changed).
+  long batch_rebuilds() const { return batch_rebuilds_; }
   /// Wall time spent in the callback on this rank (quaternions, beams, sums).
   double callback_seconds() const { return callback_seconds_; }
   /// The same in processor time (what this rank computed, not the time it
@@ -394,48 +404,62 @@ private:
       }
     }
 
-    // Tag -> index, local atoms first (no lammps_map_atom in this LAMMPS).
-    index_.assign(std::size_t(natoms_) + 1, -1);
-    for (int a = 0; a < nall; ++a)
-      if (index_[tag[a]] < 0) index_[tag[a]] = a;
-
-    // Every used slot is written below (empty ones are skipped in the sums):
-    // no clearing pass over the buffer.
-    if (loads_.size() < std::size_t(nlocal) * slots_ * 6) loads_.resize(std::size_t(nlocal) * slots_ * 6);
     // Atoms that left this rank must not leave their old values behind.
     std::fill(tracked_local_.begin(), tracked_local_.end(), 0.0);
-    batch_.clear();
-    queued_.clear();
-    for (int a = 0; a < nlocal; ++a) {
-      for (int s = 0; s < slots_; ++s) {
-        const int* l = link[a] + link_width * s;
-        const int partner_tag = l[0];
-        if (partner_tag == 0) continue;
-        const int p = index_[partner_tag];
-        // A broken beam acts only through closure, i.e. when its atoms are
-        // closer than L0 (< the ghost cutoff): a partner beyond the ghosts is a
-        // fragment that flew away, with no load (its slot keeps zeros).
-        if (p < 0 && slot_state(slot[a] + beam_slot_width * s).broken != 0.0) {
-          std::fill_n(&loads_[(std::size_t(a) * slots_ + s) * 6], 6, 0.0);
-          continue;
+
+    // The batch of beams (which atoms, which slots, their constants and
+    // state) changes only when the atoms do: kept from the last step while
+    // every local and ghost atom has the tag it had then (no migration,
+    // sorting or ghost rebuild since) and that step's state was committed;
+    // rebuilt from the slots otherwise.  Either way the same beams, constants
+    // and state, in the same order: the same bits.
+    const bool same_atoms = batch_valid_ && nlocal == batch_nlocal_ && std::size_t(nall) == batch_tags_.size() &&
+                            std::equal(tag, tag + nall, batch_tags_.begin());
+    if (!same_atoms) {
+      // Tag -> index, local atoms first (no lammps_map_atom in this LAMMPS).
+      index_.assign(std::size_t(natoms_) + 1, -1);
+      for (int a = 0; a < nall; ++a)
+        if (index_[tag[a]] < 0) index_[tag[a]] = a;
+
+      // Every used slot is written below (empty ones are skipped in the sums):
+      // no clearing pass over the buffer.
+      if (loads_.size() < std::size_t(nlocal) * slots_ * 6) loads_.resize(std::size_t(nlocal) * slots_ * 6);
+      batch_.clear();
+      queued_.clear();
+      for (int a = 0; a < nlocal; ++a) {
+        for (int s = 0; s < slots_; ++s) {
+          const int* l = link[a] + link_width * s;
+          const int partner_tag = l[0];
+          if (partner_tag == 0) continue;
+          const int p = index_[partner_tag];
+          // A broken beam acts only through closure, i.e. when its atoms are
+          // closer than L0 (< the ghost cutoff): a partner beyond the ghosts is a
+          // fragment that flew away, with no load (its slot keeps zeros).
+          if (p < 0 && slot_state(slot[a] + beam_slot_width * s).broken != 0.0) {
+            std::fill_n(&loads_[(std::size_t(a) * slots_ + s) * 6], 6, 0.0);
+            continue;
+          }
+          if (p < 0) {
+            std::ostringstream os;
+            os << "step " << step << ": beam " << l[2] << " (tags " << tag[a] << "-" << partner_tag
+               << "): atom " << partner_tag << " is neither local nor a ghost here; comm_modify "
+               << "cutoff must exceed the longest beam (rest length " << max_length_ << ") plus the skin";
+            abort_run(os.str());
+          }
+          const bool a_first = tag[a] < partner_tag;
+          const bool partner_local = p < nlocal;
+          // Both ends here: the lower tag evaluates once for the two.
+          if (partner_local && !a_first) continue;
+          // Queued for the batched kernel below: the slot's constants and state.
+          const double* own = slot[a] + beam_slot_width * s;
+          const int e1 = a_first ? a : p, e2 = a_first ? p : a;
+          batch_.push_back(e1, e2, slot_constants(own), slot_state(own));
+          queued_.push_back(queued_beam{a, s, partner_local ? p : -1, partner_local ? l[1] : -1, a_first});
         }
-        if (p < 0) {
-          std::ostringstream os;
-          os << "step " << step << ": beam " << l[2] << " (tags " << tag[a] << "-" << partner_tag
-             << "): atom " << partner_tag << " is neither local nor a ghost here; comm_modify "
-             << "cutoff must exceed the longest beam (rest length " << max_length_ << ") plus the skin";
-          abort_run(os.str());
-        }
-        const bool a_first = tag[a] < partner_tag;
-        const bool partner_local = p < nlocal;
-        // Both ends here: the lower tag evaluates once for the two.
-        if (partner_local && !a_first) continue;
-        // Queued for the batched kernel below: the slot's constants and state.
-        const double* own = slot[a] + beam_slot_width * s;
-        const int e1 = a_first ? a : p, e2 = a_first ? p : a;
-        batch_.push_back(e1, e2, slot_constants(own), slot_state(own));
-        queued_.push_back(queued_beam{a, s, partner_local ? p : -1, partner_local ? l[1] : -1, a_first});
       }
+      batch_tags_.assign(tag, tag + nall);
+      batch_nlocal_ = nlocal;
+      ++batch_rebuilds_;
     }
 
     // The queued beams through update_beams (beam_arrays.hpp): the kernel
@@ -451,6 +475,9 @@ private:
     }
     batch_loads_.resize(batch_.size());
     update_beams<Model>(batch_, 0, batch_.size(), positions_.data(), orientations_.data(), batch_loads_);
+    // A set-up call's state is not committed to the slots (below): the next
+    // step starts again from them.
+    batch_valid_ = new_step;
     for (std::size_t k = 0; k < queued_.size(); ++k) {
       const queued_beam& b = queued_[k];
       const double f1[3] = {batch_loads_.fx[k], batch_loads_.fy[k], batch_loads_.fz[k]};
@@ -514,9 +541,13 @@ private:
     int atom, slot, partner, partner_slot;
     bool atom_first;
   };
-  // The batch of one callback (capacity kept from step to step: no allocation
-  // once the largest batch was seen).
+  // The batch of the last callback (capacity kept from step to step: no
+  // allocation once the largest batch was seen), the tags of the atoms it was
+  // built for, and whether its state is that of the slots.
   beam_arrays<double> batch_;
+  std::vector<int> batch_tags_;
+  int batch_nlocal_ = -1;
+  bool batch_valid_ = false;
   beam_load_arrays<double> batch_loads_;
   std::vector<queued_beam> queued_;
   std::vector<double> positions_, orientations_;
@@ -525,7 +556,7 @@ private:
   MPI_Comm comm_;
   int rank_ = 0, slots_ = 0, natoms_ = 0, beam_count_ = 0;
   double dt_ = 0, max_length_ = 0, callback_seconds_ = 0, callback_cpu_seconds_ = 0;
-  long last_step_ = 0, evaluations_ = 0;
+  long last_step_ = 0, evaluations_ = 0, batch_rebuilds_ = 0;
   std::vector<int> index_, tracked_, tracked_slot_;
   std::vector<double> loads_, tracked_local_;
   std::vector<int> first_rank_;  ///< per element, the rank that created it

@@ -310,6 +310,8 @@ int run_lammps(const settings& st, int rank, int ranks) {
   MPI_Reduce(&callback_cpu, &all_callback_cpu, 1, MPI_DOUBLE, MPI_SUM, 0, MPI_COMM_WORLD);
   long evaluations = coupling.evaluations(), all_evaluations = 0;
   MPI_Reduce(&evaluations, &all_evaluations, 1, MPI_LONG, MPI_SUM, 0, MPI_COMM_WORLD);
+  long rebuilds = coupling.batch_rebuilds(), max_rebuilds = 0;
+  MPI_Reduce(&rebuilds, &max_rebuilds, 1, MPI_LONG, MPI_MAX, 0, MPI_COMM_WORLD);
   double callback_s = coupling.callback_seconds(), max_callback_s = 0;
   MPI_Reduce(&callback_s, &max_callback_s, 1, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
   const std::vector<double> elements = coupling.element_states();
@@ -336,6 +338,7 @@ int run_lammps(const settings& st, int rank, int ranks) {
     j["callback_cpu_ns_per_atom_step"] = 1e9 * all_callback_cpu / (double(n) * double(steps));
     j["callback_s"] = max_callback_s;  // slowest rank
     j["callback_ns_per_atom_step"] = 1e9 * max_callback_s / (double(n) * double(steps));
+    j["batch_rebuilds"] = max_rebuilds;  // most on any rank
     j["skin_m"] = skin;
     j["migrated_elements"] = migrated;
     j["inconsistent_slots"] = inconsistent;
