@@ -129,7 +129,7 @@ struct beam_load_arrays {
 };
 
 
-/// How update_beams runs its loop over beams (both give the same bits):
+/// How update_beams runs its loop over beams (both run the one kernel):
 ///  - fused_loop: one loop, beam_step per beam (every stage in one body);
 ///  - staged_loop<B>: per block of B beams, one loop per stage and part of a
 ///    stage (stage 1's two halves; the openings, the mixed mode and the law of
@@ -154,9 +154,10 @@ struct staged_loop {
   static constexpr std::size_t skip = Skip;
 };
 // A program may choose its own: -DDBM_DEFAULT_LOOP='dbm::staged_loop<128>'
-// makes an AVX-512 build 11% (double) to 20% (float) faster in the beam loop,
-// at the price of the last bit.  Set it for every translation unit of the
-// program alike (the integrator's inline functions depend on it).
+// makes an AVX-512 build's beam loop faster (docs/performance.md, "The staged
+// loop in more loops"), at the price of the last bit.  Set it for every
+// translation unit of the program alike (the integrator's inline functions
+// depend on it).
 #if defined(DBM_DEFAULT_LOOP)
 using default_loop = DBM_DEFAULT_LOOP;
 #elif defined(__AVX512F__)
