@@ -365,18 +365,22 @@ struct beam_step_result {
 
 namespace detail {
 
-template <class T>
-DBM_INLINE beam_kinematics<T> kinematics_of(const beam_constants<T>& c, const T* x1, const T* q1,
-                                            const T* x2, const T* q2) {
-  const T r1[4] = {c.r1w, c.r1x, c.r1y, c.r1z}, r2[4] = {c.r2w, c.r2x, c.r2y, c.r2z};
-  return kinematics(c.L0, r1, r2, x1, q1, x2, q2);
-}
 /// The first half of kinematics_of (kinematics_frame); kinematics_tilts completes it.
 template <class T>
 DBM_INLINE void kinematics_frame_of(const beam_constants<T>& c, const T* x1, const T* q1, const T* x2,
                                     const T* q2, beam_kinematics<T>& k, T* a1, T* a2) {
   const T r1[4] = {c.r1w, c.r1x, c.r1y, c.r1z}, r2[4] = {c.r2w, c.r2x, c.r2y, c.r2z};
   kinematics_frame(c.L0, r1, r2, x1, q1, x2, q2, k, a1, a2);
+}
+
+template <class T>
+DBM_INLINE beam_kinematics<T> kinematics_of(const beam_constants<T>& c, const T* x1, const T* q1,
+                                            const T* x2, const T* q2) {
+  beam_kinematics<T> k;
+  T a1[3], a2[3];
+  kinematics_frame_of(c, x1, q1, x2, q2, k, a1, a2);
+  kinematics_tilts(a1, a2, k);
+  return k;
 }
 
 template <class T>
