@@ -4,7 +4,8 @@
 // beside the elastic beam loop, a plain hand-written elastic loop over the
 // same arrays (what the effects switched off must not cost more than); and
 // BM_skip: the loop shapes, the run-time skip of the damage stage among them
-// (staged_loop<B, W>), on states along a tension run.  Counters: ns_per_beam and
+// (staged_loop<B, W>), on states along a tension run; BM_one_beam: update_beam
+// one beam at a time on the same states.  Counters: ns_per_beam and
 // ns_per_element, real time per step divided by the beam or element count.
 #include <dbm/lattice.hpp>
 #include <dbm/lattice/specimen.hpp>
@@ -194,6 +195,8 @@ using staged_512 = dbm::staged_loop<512>;
 struct run_state {
   std::vector<double> X, Q;
   dbm::beam_arrays<double> beams;
+  std::vector<dbm::damaging_beam<double>> one;  // the same beams, for update_beam
+  std::vector<dbm::element_state<double>> elements;
   double strain = 0, stress_over_peak = 0;
 };
 const std::vector<run_state>& tension_states() {
@@ -208,7 +211,9 @@ const std::vector<run_state>& tension_states() {
     run_state r;
     for (const auto& x : lat.positions()) r.X.insert(r.X.end(), x.data(), x.data() + 3);
     for (const auto& q : lat.orientations()) r.Q.insert(r.Q.end(), q.coeffs().data(), q.coeffs().data() + 4);
-    for (const auto& b : lat.beams()) r.beams.push_back(b);
+    for (const auto& b : lat.beams()) r.beams.push_back(b), r.one.push_back(b);
+    for (std::size_t e = 0; e < lat.positions().size(); ++e)
+      r.elements.push_back({lat.positions()[e], lat.orientations()[e]});
     r.strain = strain, r.stress_over_peak = stress / peak;
     states.push_back(std::move(r));
   };
@@ -247,6 +252,67 @@ void BM_skip(benchmark::State& state) {
   state.counters["strain"] = r.strain;
   state.counters["stress_over_peak"] = r.stress_over_peak;
 }
+// One beam at a time, as a host's own force loop calls the kernel, over the
+// lattice's beams at the same states, the loads added to per-element force
+// and torque arrays as a host does: update_beam (one_beam_step, which
+// branches past the law for a beam far below its elastic limit) against the
+// same wrapper over the branch-free beam_step (what update_beam ran before).
+template <bool Branching>
+dbm::beam_end_loads<double> one_beam(dbm::damaging_beam<double>& b, const dbm::element_state<double>& e1,
+                                     const dbm::element_state<double>& e2) {
+  if constexpr (Branching) {
+    return dbm::update_beam<full>(b, e1, e2).loads;
+  } else {
+    const dbm::beam_constants<double> c = dbm::kernel_constants(b);
+    dbm::beam_state<double> s = dbm::kernel_state(b);
+    const dbm::beam_step_result<double> k =
+        dbm::beam_step<full>(c, s, e1.position.data(), e1.orientation.coeffs().data(), e2.position.data(),
+                             e2.orientation.coeffs().data());
+    dbm::store_kernel_state<full>(b, s);
+    dbm::beam_end_loads<double> l;
+    for (int i = 0; i < 3; ++i) l.force_1[i] = k.force_1[i], l.moment_1[i] = k.moment_1[i], l.moment_2[i] = k.moment_2[i];
+    l.force_2 = -l.force_1;
+    return l;
+  }
+}
+template <bool Branching>
+void BM_one_beam(benchmark::State& state) {
+  const run_state& r = tension_states().at(std::size_t(state.range(0)));
+  std::vector<dbm::damaging_beam<double>> beams = r.one;
+  const auto& e = r.elements;
+  std::vector<Eigen::Vector3d> force(e.size()), torque(e.size());
+  auto pass = [&] {
+    for (auto& f : force) f.setZero();
+    for (auto& m : torque) m.setZero();
+    for (auto& b : beams) {
+      const auto i = std::size_t(b.bond.i), j = std::size_t(b.bond.j);
+      const dbm::beam_end_loads<double> l = one_beam<Branching>(b, e[i], e[j]);
+      force[i] += l.force_1, torque[i] += l.moment_1;
+      force[j] += l.force_2, torque[j] += l.moment_2;
+    }
+  };
+  pass();
+  long far = 0;  // beams whose law update_beam skips
+  for (const auto& b : beams) {
+    const auto c = dbm::kernel_constants(b);
+    const auto& e1 = e[std::size_t(b.bond.i)];
+    const auto& e2 = e[std::size_t(b.bond.j)];
+    const auto k = dbm::detail::kinematics_of(c, e1.position.data(), e1.orientation.coeffs().data(),
+                                              e2.position.data(), e2.orientation.coeffs().data());
+    far += dbm::detail::far_below_elastic_limit<full>(c, dbm::kernel_state(b), k);
+  }
+  for (auto _ : state) {
+    pass();
+    benchmark::DoNotOptimize(force.data());
+    benchmark::DoNotOptimize(torque.data());
+    benchmark::ClobberMemory();
+  }
+  using C = benchmark::Counter;
+  state.counters["ns_per_beam"] = C(double(beams.size()) * double(state.iterations()) * 1e-9, C::kIsRate | C::kInvert);
+  state.counters["far_below_share"] = double(far) / double(beams.size());
+  state.counters["stress_over_peak"] = r.stress_over_peak;
+}
+
 using skip_4 = dbm::staged_loop<128, 4>;
 using skip_8 = dbm::staged_loop<128, 8>;
 using skip_16 = dbm::staged_loop<128, 16>;
@@ -315,6 +381,8 @@ DBM_BENCH_SKIP(staged)
 DBM_BENCH_SKIP(skip_4)
 DBM_BENCH_SKIP(skip_8)
 DBM_BENCH_SKIP(skip_16)
+BENCHMARK_TEMPLATE(BM_one_beam, true)->Name("BM_one_beam<update_beam>")->Apply(run_states);
+BENCHMARK_TEMPLATE(BM_one_beam, false)->Name("BM_one_beam<beam_step>")->Apply(run_states);
 BENCHMARK_TEMPLATE(BM_plain_elastic_beam_loop, double)
     ->Name("BM_plain_elastic_beams<double>")
     ->Apply(sizes_one_thread);

@@ -298,7 +298,10 @@ DBM_INLINE T transport(const T* a, const T* u, const T* e, T* w) {
 /// 1/s (for k and the cap) and 1/c (for the slopes) come from one division;
 /// 1/c is used only within the cap, s < cap c, which needs c > 1/cap roughly,
 /// so c is replaced by 1 below 1e-4 and s c never underflows where 1/s would not.
-template <class T>
+/// Branching (the one-beam kernel, one_beam_step): the small-tilt case, where
+/// most ends of a lattice are, branches past the atan2 instead of computing
+/// both and selecting (the same bits).
+template <bool Branching = false, class T>
 DBM_INLINE void tilt(const T* a, const T* ex, const T* ey, const T* ez, T& theta_y, T& theta_z,
                      T& slope_y, T& slope_z) {
   const T c = a[0] * ex[0] + a[1] * ex[1] + a[2] * ex[2];
@@ -314,8 +317,13 @@ DBM_INLINE void tilt(const T* a, const T* ex, const T* ey, const T* ez, T& theta
   const T c_safe = select(c > T(1e-4), c, T(1));
   const T inv_sc = T(1) / (s_safe * c_safe);
   const T inv_s = c_safe * inv_sc, inv_c = s_safe * inv_sc;
-  const T k_general = kernel_atan2(s, c) * inv_s;
-  const T k = select(small, k_series, k_general);
+  T k;
+  if constexpr (Branching) {
+    k = small ? k_series : T(kernel_atan2(s, c) * inv_s);
+  } else {
+    const T k_general = kernel_atan2(s, c) * inv_s;
+    k = select(small, k_series, k_general);
+  }
   const T cap = T(max_end_slope);
   const bool within = small | (s < cap * c);
   const T sat = cap * inv_s;
@@ -389,10 +397,10 @@ DBM_INLINE void kinematics_frame(const T& L0, const T* r1, const T* r2, const T*
 }
 
 /// The second half of stage 1: tilt() of each end axis in k's frame.
-template <class T>
+template <bool Branching = false, class T>
 DBM_INLINE void kinematics_tilts(const T* a1, const T* a2, beam_kinematics<T>& k) {
-  tilt(a1, k.ex, k.ey, k.ez, k.theta_y1, k.theta_z1, k.slopes.a_y, k.slopes.a_z);
-  tilt(a2, k.ex, k.ey, k.ez, k.theta_y2, k.theta_z2, k.slopes.b_y, k.slopes.b_z);
+  tilt<Branching>(a1, k.ex, k.ey, k.ez, k.theta_y1, k.theta_z1, k.slopes.a_y, k.slopes.a_z);
+  tilt<Branching>(a2, k.ex, k.ey, k.ez, k.theta_y2, k.theta_z2, k.slopes.b_y, k.slopes.b_z);
 }
 
 /// Stage 1 whole: both halves.

@@ -235,7 +235,7 @@ void for_each_field(const beam_state<T>& s, F&& f) {
 
 /// The kernel's constants of a beam set up by make_damaging_beam().
 template <class T>
-beam_constants<T> kernel_constants(const damaging_beam<T>& b) {
+DBM_INLINE beam_constants<T> kernel_constants(const damaging_beam<T>& b) {
   const beam_properties<T>& p = b.bond.props;
   const pseudo_mode_constants<T>& m = b.modes;
   const section_stiffness<T> s = stiffness_of(p);
@@ -373,13 +373,14 @@ DBM_INLINE void kinematics_frame_of(const beam_constants<T>& c, const T* x1, con
   kinematics_frame(c.L0, r1, r2, x1, q1, x2, q2, k, a1, a2);
 }
 
-template <class T>
+/// Stage 1 for beam c (Branching: tilt's, for one beam at a time).
+template <bool Branching = false, class T>
 DBM_INLINE beam_kinematics<T> kinematics_of(const beam_constants<T>& c, const T* x1, const T* q1,
                                             const T* x2, const T* q2) {
   beam_kinematics<T> k;
   T a1[3], a2[3];
   kinematics_frame_of(c, x1, q1, x2, q2, k, a1, a2);
-  kinematics_tilts(a1, a2, k);
+  kinematics_tilts<Branching>(a1, a2, k);
   return k;
 }
 
@@ -732,6 +733,40 @@ DBM_INLINE beam_step_result<T> beam_step(const beam_constants<T>& c, beam_state<
   beam_step_result<T> r;
   const detail::beam_kinematics<T> k = detail::kinematics_of(c, x1, q1, x2, q2);
   const load_factors<T> g = detail::damage_stage<Model>(c, s, k, r);
+  detail::loads_stage<Model>(c, s, k, g, r.force_1, r.moment_1, r.moment_2);
+  return r;
+}
+
+/// beam_step for one beam at a time (update_beam, beam_update.hpp): the same
+/// stages, with branches where beam_step selects: tilt's small-tilt case
+/// (detail::tilt), and the law's stage.  A beam below its elastic
+/// limit by far_below_elastic_limit's margin gets from the law's stage only
+/// constants (undamaged_open_stage, the same bits), so that stage is not
+/// evaluated: most beams of a lattice are there most of the time.  In a loop
+/// over many beams a branch per beam would stop the vectoriser (there
+/// staged_loop<B, W> skips whole blocks); for one beam it is the cheaper path.
+/// The openings and the mixed mode are formed inside each branch: where the
+/// caller reads only the loads, the skipping branch drops them.  Every
+/// output, the intermediate values of r included, has the bits of beam_step's
+/// (tests/unit/test_beam_kernel.cpp).
+template <class Model, class T>
+DBM_INLINE beam_step_result<T> one_beam_step(const beam_constants<T>& c, beam_state<T>& s, const T* x1,
+                                             const T* q1, const T* x2, const T* q2) {
+  beam_step_result<T> r;
+  const detail::beam_kinematics<T> k = detail::kinematics_of<true>(c, x1, q1, x2, q2);
+  load_factors<T> g;
+  if constexpr (detail::skippable_damage_stage<Model>) {
+    if (detail::far_below_elastic_limit<Model>(c, s, k)) {
+      detail::openings_stage<Model>(c, k, r);
+      detail::mixed_stage<Model>(c, r);
+      r.undamaged_energy = detail::energy_split(detail::stiffness_of(c), k);  // as law_stage reports it
+      g = detail::undamaged_open_stage<Model>(s, k);
+    } else {
+      g = detail::damage_stage<Model>(c, s, k, r);
+    }
+  } else {
+    g = detail::damage_stage<Model>(c, s, k, r);
+  }
   detail::loads_stage<Model>(c, s, k, g, r.force_1, r.moment_1, r.moment_2);
   return r;
 }

@@ -175,6 +175,9 @@ void compare_skipping_bits() {
   compare_bits<T, dbm::model<fx::damage | fx::mode_II | fx::torsion>, dbm::staged_loop<128, 8>>(gentle, &broken,
                                                                                                   &no_closure);
   compare_bits<T, dbm::model<fx::all | fx::friction>, dbm::staged_loop<128, 4>>(gentle, &broken, &off);
+  // update_beam, which skips the law one beam at a time, against the loop that never skips.
+  compare_bits<T, dbm::model<>>(gentle, &broken);
+  compare_bits<T, dbm::model<fx::damage | fx::mode_II | fx::torsion>>(gentle, &broken);
   // Histories to rupture (broken beams are never skipped).
   const history<T> fast(2000);
   int fast_broken = 0;
@@ -190,6 +193,81 @@ void compare_skipping_bits() {
   CHECK(off.runs == 0);  // friction: never looked at
 }
 
+/// one_beam_step (update_beam's, which branches past the law for a beam far
+/// below its elastic limit) against beam_step (branch-free) on the same beams:
+/// every output bit, the intermediate values included, and the state.  The
+/// branch must have been taken and not taken.
+template <class T, class Model>
+void compare_one_beam_step(const history<T>& h, long* skipped, long* evaluated) {
+  const int n = int(h.beams.size());
+  std::vector<dbm::beam_constants<T>> c;
+  std::vector<dbm::beam_state<T>> a, b;
+  for (const auto& beam : h.beams)
+    c.push_back(dbm::kernel_constants(beam)), a.push_back(dbm::kernel_state(beam)), b.push_back(a.back());
+  std::vector<dbm::element_state<T>> e = h.start;
+  long mismatches = 0;
+  for (int step = 0; step < 24; ++step) {
+    h.advance(e);
+    for (int k = 0; k < n; ++k) {
+      const T* x1 = e[2 * k].position.data();
+      const T* q1 = e[2 * k].orientation.coeffs().data();
+      const T* x2 = e[2 * k + 1].position.data();
+      const T* q2 = e[2 * k + 1].orientation.coeffs().data();
+      const auto kin = dbm::detail::kinematics_of(c[k], x1, q1, x2, q2);
+      const bool far = dbm::detail::far_below_elastic_limit<Model>(c[k], b[k], kin);
+      *skipped += far, *evaluated += !far;
+      const dbm::beam_step_result<T> ra = dbm::beam_step<Model>(c[k], a[k], x1, q1, x2, q2);
+      const dbm::beam_step_result<T> rb = dbm::one_beam_step<Model>(c[k], b[k], x1, q1, x2, q2);
+      const auto& oa = ra.openings;
+      const auto& ob = rb.openings;
+      const auto& ma = ra.mixed;
+      const auto& mb = rb.mixed;
+      const T got[] = {rb.force_1[0], rb.force_1[1], rb.force_1[2], rb.moment_1[0], rb.moment_1[1],
+                       rb.moment_1[2], rb.moment_2[0], rb.moment_2[1], rb.moment_2[2],
+                       ob.opening_I, ob.delta_sb, ob.delta_t, ob.opening_II, ob.K_II,
+                       mb.opening, mb.stiffness, mb.elastic_limit, mb.fracture_energy,
+                       mb.fracture_energy_I, mb.fracture_energy_II, rb.undamaged_energy.axial,
+                       rb.undamaged_energy.bending, rb.undamaged_energy.torsion};
+      const T want[] = {ra.force_1[0], ra.force_1[1], ra.force_1[2], ra.moment_1[0], ra.moment_1[1],
+                        ra.moment_1[2], ra.moment_2[0], ra.moment_2[1], ra.moment_2[2],
+                        oa.opening_I, oa.delta_sb, oa.delta_t, oa.opening_II, oa.K_II,
+                        ma.opening, ma.stiffness, ma.elastic_limit, ma.fracture_energy,
+                        ma.fracture_energy_I, ma.fracture_energy_II, ra.undamaged_energy.axial,
+                        ra.undamaged_energy.bending, ra.undamaged_energy.torsion};
+      for (std::size_t i = 0; i < std::size(got); ++i) mismatches += !same_bits(got[i], want[i]);
+      std::array<T, 32> sa{}, sb{};
+      std::size_t na = 0, nb = 0;
+      dbm::for_each_field(a[k], [&](const char*, const T& v) { sa.at(na++) = v; });
+      dbm::for_each_field(b[k], [&](const char*, const T& v) { sb.at(nb++) = v; });
+      for (std::size_t i = 0; i < na; ++i) mismatches += !same_bits(sa[i], sb[i]);
+    }
+  }
+  INFO("model effects " << Model::effects);
+  CHECK(mismatches == 0);
+}
+
+template <class T>
+void compare_one_beam_steps() {
+  const history<T> gentle(1000, 7, 0.1), fast(1000);
+  long skipped = 0, evaluated = 0;
+  for (const auto* h : {&gentle, &fast}) {
+    compare_one_beam_step<T, dbm::model<>>(*h, &skipped, &evaluated);
+    compare_one_beam_step<T, dbm::model<fx::damage>>(*h, &skipped, &evaluated);
+    compare_one_beam_step<T, dbm::model<fx::damage | fx::mode_II | fx::torsion>>(*h, &skipped, &evaluated);
+    compare_one_beam_step<T, dbm::model<fx::damage | fx::closure>>(*h, &skipped, &evaluated);
+    compare_one_beam_step<T, dbm::model<fx::all, dbm::curvilinear::gauss_legendre<5>>>(*h, &skipped, &evaluated);
+    compare_one_beam_step<T, dbm::model<fx::all | fx::host_contact>>(*h, &skipped, &evaluated);
+    // Models whose law is never skipped: the branch-free stage, the same bits.
+    compare_one_beam_step<T, dbm::model<fx::all | fx::friction>>(*h, &skipped, &evaluated);
+    compare_one_beam_step<T, dbm::model<fx::all | fx::damage_factor>>(*h, &skipped, &evaluated);
+    compare_one_beam_step<T, dbm::model<fx::all | fx::printed_closure>>(*h, &skipped, &evaluated);
+  }
+  CAPTURE(skipped);
+  CAPTURE(evaluated);
+  CHECK(skipped > 10000);    // the branch past the law was taken
+  CHECK(evaluated > 10000);  // and so was the law
+}
+
 }  // namespace
 
 TEST_CASE_TEMPLATE("update_beams and update_beam give the same bits along histories to rupture", T, float,
@@ -199,6 +277,11 @@ TEST_CASE_TEMPLATE("update_beams and update_beam give the same bits along histor
 
 TEST_CASE_TEMPLATE("the run-time skip of the damage stage changes no bit", T, float, double) {
   compare_skipping_bits<T>();
+}
+
+TEST_CASE_TEMPLATE("update_beam's branch past the law (one_beam_step) changes no bit of beam_step", T, float,
+                   double) {
+  compare_one_beam_steps<T>();
 }
 
 // Float beams on double element states (the mixed precision of
