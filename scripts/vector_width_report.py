@@ -119,7 +119,6 @@ def main():
             p = f"{statistics.median(prev):.1f} [{min(prev):.1f}]" if prev else "-"
             ratio = f"{statistics.median(cur) / statistics.median(prev):.2f}" if prev else "-"
             lines.append(f"| {what} | {'native' if width == 'native' else 'AVX2'} | {p} | {c} | {ratio} |")
-    lines += ["", END]
     benchlib.write_section(a.doc, BEGIN, END, "\n".join(lines), INTRO)
     print("\n".join(lines))
 
