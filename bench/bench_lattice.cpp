@@ -292,14 +292,20 @@ void BM_one_beam(benchmark::State& state) {
     }
   };
   pass();
-  long far = 0;  // beams whose law update_beam skips
+  long far = 0, near = 0;  // beams whose law update_beam skips: far below the limit, below it
   for (const auto& b : beams) {
     const auto c = dbm::kernel_constants(b);
     const auto& e1 = e[std::size_t(b.bond.i)];
     const auto& e2 = e[std::size_t(b.bond.j)];
     const auto k = dbm::detail::kinematics_of(c, e1.position.data(), e1.orientation.coeffs().data(),
                                               e2.position.data(), e2.orientation.coeffs().data());
-    far += dbm::detail::far_below_elastic_limit<full>(c, dbm::kernel_state(b), k);
+    const dbm::beam_state<double> s0 = dbm::kernel_state(b);
+    const bool f = dbm::detail::far_below_elastic_limit<full>(c, s0, k);
+    dbm::beam_state<double> s1 = s0;
+    const auto m = dbm::beam_step<full>(c, s1, e1.position.data(), e1.orientation.coeffs().data(),
+                                        e2.position.data(), e2.orientation.coeffs().data()).mixed;
+    far += f;
+    near += !f && dbm::detail::undamaged_below_elastic_limit<full>(s0, k, m);
   }
   for (auto _ : state) {
     pass();
@@ -310,6 +316,7 @@ void BM_one_beam(benchmark::State& state) {
   using C = benchmark::Counter;
   state.counters["ns_per_beam"] = C(double(beams.size()) * double(state.iterations()) * 1e-9, C::kIsRate | C::kInvert);
   state.counters["far_below_share"] = double(far) / double(beams.size());
+  state.counters["law_skipped_share"] = double(far + near) / double(beams.size());
   state.counters["stress_over_peak"] = r.stress_over_peak;
 }
 

@@ -404,8 +404,8 @@ def build_section(args, build, res, started, load_at_start):
     w("- The per-beam batch is made once (fixed seed) and copied for each benchmark; a "
       "first pass over it, not timed, takes each beam to the damage its deformation "
       "causes, so every timed pass does the same work. `update_beam` runs `one_beam_step`, "
-      "which branches past the damage law for a beam far below its elastic limit (in this "
-      "batch the undamaged beams in compression or little stretched, about 40 %) and past "
+      "which branches past the damage law for an undamaged beam below its elastic limit "
+      "(in this batch the undamaged beams, 45 %, most of them in compression) and past "
       "the atan2 of a small end tilt (rare here: tilts up to 2e-3); a lattice's beams are "
       "there more often (docs/performance.md, \"update_beam one beam at a time\").")
     w("- Medians over the repetitions; the spread column and the `~` marks show how far "

@@ -671,6 +671,19 @@ DBM_INLINE bool far_below_elastic_limit(const beam_constants<T>& c, const beam_s
          (b <= margin * c.delta_e_II);
 }
 
+/// Whether the law leaves beam s undamaged for the mixed mode m of its
+/// kinematics k: undamaged, not broken, contact-free as in
+/// far_below_elastic_limit, and eq 2 not reached (opening <= limit: the law's
+/// excess is 0, its fraction 1, no cut-off), so that the law's stage gives it
+/// undamaged_open_stage's factors and state, bit for bit.
+template <class Model, class T>
+DBM_INLINE bool undamaged_below_elastic_limit(const beam_state<T>& s, const beam_kinematics<T>& k,
+                                              const mixed_mode_state<T>& m) {
+  bool contact_free = true;
+  if constexpr (Model::onset_closure) contact_free = (k.elongation >= T(0)) | (s.onset_D == T(0));
+  return (s.one_minus_D == T(1)) & (s.broken == T(0)) & contact_free & (m.opening <= m.elastic_limit);
+}
+
 /// damage_stage<Model> for a beam where far_below_elastic_limit holds, bit for
 /// bit (tests/unit/test_beam_kernel.cpp): 1 - D, the flag and the dissipated
 /// energies unchanged (D does not grow), factors 1 and no closure terms, and
@@ -742,10 +755,12 @@ DBM_INLINE beam_step_result<T> beam_step(const beam_constants<T>& c, beam_state<
 
 /// beam_step for one beam at a time (update_beam, beam_update.hpp): the same
 /// stages, with branches where beam_step selects: tilt's small-tilt case
-/// (detail::tilt), and the law's stage.  A beam below its elastic
-/// limit by far_below_elastic_limit's margin gets from the law's stage only
-/// constants (undamaged_open_stage, the same bits), so that stage is not
-/// evaluated: most beams of a lattice are there most of the time.  In a loop
+/// (detail::tilt), and the law's stage.  An undamaged beam below its elastic
+/// limit gets from the law's stage only constants (undamaged_open_stage, the
+/// same bits), so that stage is not evaluated: most beams of a lattice are
+/// there most of the time.  Decided in two steps: by far_below_elastic_limit's
+/// margin before the openings (which the skipping path then need not form),
+/// else by the mixed mode itself (undamaged_below_elastic_limit).  In a loop
 /// over many beams a branch per beam would stop the vectoriser (there
 /// staged_loop<B, W> skips whole blocks); for one beam it is the cheaper path.
 /// The openings and the mixed mode are formed inside each branch: where the
@@ -765,7 +780,14 @@ DBM_INLINE beam_step_result<T> one_beam_step(const beam_constants<T>& c, beam_st
       r.undamaged_energy = detail::energy_split(detail::stiffness_of(c), k);  // as law_stage reports it
       g = detail::undamaged_open_stage<Model>(s, k);
     } else {
-      g = detail::damage_stage<Model>(c, s, k, r);
+      detail::openings_stage<Model>(c, k, r);
+      detail::mixed_stage<Model>(c, r);
+      if (detail::undamaged_below_elastic_limit<Model>(s, k, r.mixed)) {
+        r.undamaged_energy = detail::energy_split(detail::stiffness_of(c), k);
+        g = detail::undamaged_open_stage<Model>(s, k);
+      } else {
+        g = detail::law_stage<Model>(c, s, k, r);
+      }
     }
   } else {
     g = detail::damage_stage<Model>(c, s, k, r);

@@ -194,11 +194,12 @@ void compare_skipping_bits() {
 }
 
 /// one_beam_step (update_beam's, which branches past the law for a beam far
-/// below its elastic limit) against beam_step (branch-free) on the same beams:
+/// below its elastic limit, and for an undamaged one below it by its mixed
+/// mode) against beam_step (branch-free) on the same beams:
 /// every output bit, the intermediate values included, and the state.  The
 /// branch must have been taken and not taken.
 template <class T, class Model>
-void compare_one_beam_step(const history<T>& h, long* skipped, long* evaluated) {
+void compare_one_beam_step(const history<T>& h, long* skipped, long* evaluated, long* below) {
   const int n = int(h.beams.size());
   std::vector<dbm::beam_constants<T>> c;
   std::vector<dbm::beam_state<T>> a, b;
@@ -215,8 +216,11 @@ void compare_one_beam_step(const history<T>& h, long* skipped, long* evaluated) 
       const T* q2 = e[2 * k + 1].orientation.coeffs().data();
       const auto kin = dbm::detail::kinematics_of(c[k], x1, q1, x2, q2);
       const bool far = dbm::detail::far_below_elastic_limit<Model>(c[k], b[k], kin);
-      *skipped += far, *evaluated += !far;
+      const dbm::beam_state<T> before = a[k];
       const dbm::beam_step_result<T> ra = dbm::beam_step<Model>(c[k], a[k], x1, q1, x2, q2);
+      // The second branch: not far below, but the law leaves the beam undamaged.
+      const bool near = !far && dbm::detail::undamaged_below_elastic_limit<Model>(before, kin, ra.mixed);
+      *skipped += far, *below += near, *evaluated += !far && !near;
       const dbm::beam_step_result<T> rb = dbm::one_beam_step<Model>(c[k], b[k], x1, q1, x2, q2);
       const auto& oa = ra.openings;
       const auto& ob = rb.openings;
@@ -249,22 +253,24 @@ void compare_one_beam_step(const history<T>& h, long* skipped, long* evaluated) 
 template <class T>
 void compare_one_beam_steps() {
   const history<T> gentle(1000, 7, 0.1), fast(1000);
-  long skipped = 0, evaluated = 0;
+  long skipped = 0, evaluated = 0, below = 0;
   for (const auto* h : {&gentle, &fast}) {
-    compare_one_beam_step<T, dbm::model<>>(*h, &skipped, &evaluated);
-    compare_one_beam_step<T, dbm::model<fx::damage>>(*h, &skipped, &evaluated);
-    compare_one_beam_step<T, dbm::model<fx::damage | fx::mode_II | fx::torsion>>(*h, &skipped, &evaluated);
-    compare_one_beam_step<T, dbm::model<fx::damage | fx::closure>>(*h, &skipped, &evaluated);
-    compare_one_beam_step<T, dbm::model<fx::all, dbm::curvilinear::gauss_legendre<5>>>(*h, &skipped, &evaluated);
-    compare_one_beam_step<T, dbm::model<fx::all | fx::host_contact>>(*h, &skipped, &evaluated);
+    compare_one_beam_step<T, dbm::model<>>(*h, &skipped, &evaluated, &below);
+    compare_one_beam_step<T, dbm::model<fx::damage>>(*h, &skipped, &evaluated, &below);
+    compare_one_beam_step<T, dbm::model<fx::damage | fx::mode_II | fx::torsion>>(*h, &skipped, &evaluated, &below);
+    compare_one_beam_step<T, dbm::model<fx::damage | fx::closure>>(*h, &skipped, &evaluated, &below);
+    compare_one_beam_step<T, dbm::model<fx::all, dbm::curvilinear::gauss_legendre<5>>>(*h, &skipped, &evaluated, &below);
+    compare_one_beam_step<T, dbm::model<fx::all | fx::host_contact>>(*h, &skipped, &evaluated, &below);
     // Models whose law is never skipped: the branch-free stage, the same bits.
-    compare_one_beam_step<T, dbm::model<fx::all | fx::friction>>(*h, &skipped, &evaluated);
-    compare_one_beam_step<T, dbm::model<fx::all | fx::damage_factor>>(*h, &skipped, &evaluated);
-    compare_one_beam_step<T, dbm::model<fx::all | fx::printed_closure>>(*h, &skipped, &evaluated);
+    compare_one_beam_step<T, dbm::model<fx::all | fx::friction>>(*h, &skipped, &evaluated, &below);
+    compare_one_beam_step<T, dbm::model<fx::all | fx::damage_factor>>(*h, &skipped, &evaluated, &below);
+    compare_one_beam_step<T, dbm::model<fx::all | fx::printed_closure>>(*h, &skipped, &evaluated, &below);
   }
   CAPTURE(skipped);
+  CAPTURE(below);
   CAPTURE(evaluated);
-  CHECK(skipped > 10000);    // the branch past the law was taken
+  CHECK(skipped > 10000);    // the branch past the law was taken, far below the limit
+  CHECK(below > 10000);      // and nearer it, from the mixed mode
   CHECK(evaluated > 10000);  // and so was the law
 }
 
