@@ -213,7 +213,8 @@ inline constexpr double max_end_slope = 1e3;
 // Written once for every scalar (float, double, AutoDiffScalar) and for both
 // entry points (update_beam, update_beams: beam_kernel.hpp): no branch, every
 // case computed and then chosen by detail::select, so that a loop over beams
-// vectorises (tilt's Branching, for one beam at a time, is the exception).  The public functions below (deformation, local_forces, to_world,
+// vectorises (tilt's Branching, for one beam at a time, is the exception).
+// The public functions below (deformation, local_forces, to_world,
 // elastic_energy_split) are thin adapters to Eigen types over these stages.
 
 /// Stiffness factors of a circular section, premultiplied once per beam.

@@ -16,8 +16,8 @@
 // detail/branch_free_math.hpp (branch-free for float and double, std:: for
 // other scalars such as Eigen's AutoDiffScalar).  The one-beam composition,
 // one_beam_step(), branches in two places where the selects would compute a
-// case that is not taken (a small tilt's atan2, the law of a beam far below
-// its elastic limit), with the same bits.
+// case that is not taken (a small tilt's atan2, the law of an undamaged beam
+// below its elastic limit), with the same bits.
 //
 // The effects simulated are chosen at compile time with dbm::model<Effects,
 // Rule>: an effect that is off is not in the compiled kernel (if constexpr),

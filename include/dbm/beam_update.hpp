@@ -41,17 +41,17 @@ struct beam_update_result {
 /// carries no beam load; with closure it is a frictionless contact pair
 /// (normal force only).  Preconditions: unit quaternions, distinct positions.
 /// No allocation, no exception.  It runs one_beam_step, which skips the
-/// damage law's work for a beam far below its elastic limit (the same bits as
-/// update_beams); inlined into the host's loop, so that the intermediate
+/// damage law's work for an undamaged beam below its elastic limit (the same
+/// bits as update_beams); inlined into the host's loop, so that the intermediate
 /// values a host does not read are not computed.
 template <class Model = model<>, class T>
 DBM_INLINE beam_update_result<T> update_beam(damaging_beam<T>& beam, const element_state<T>& e1,
-                                  const element_state<T>& e2) {
+                                             const element_state<T>& e2) {
   const beam_constants<T> c = kernel_constants(beam);
   beam_state<T> s = kernel_state(beam);
   const beam_step_result<T> k =
       one_beam_step<Model>(c, s, e1.position.data(), e1.orientation.coeffs().data(), e2.position.data(),
-                       e2.orientation.coeffs().data());
+                           e2.orientation.coeffs().data());
   store_kernel_state<Model>(beam, s);
   beam_update_result<T> r;
   for (int i = 0; i < 3; ++i)

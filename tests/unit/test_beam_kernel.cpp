@@ -222,22 +222,18 @@ void compare_one_beam_step(const history<T>& h, long* skipped, long* evaluated, 
       const bool near = !far && dbm::detail::undamaged_below_elastic_limit<Model>(before, kin, ra.mixed);
       *skipped += far, *below += near, *evaluated += !far && !near;
       const dbm::beam_step_result<T> rb = dbm::one_beam_step<Model>(c[k], b[k], x1, q1, x2, q2);
-      const auto& oa = ra.openings;
-      const auto& ob = rb.openings;
-      const auto& ma = ra.mixed;
-      const auto& mb = rb.mixed;
-      const T got[] = {rb.force_1[0], rb.force_1[1], rb.force_1[2], rb.moment_1[0], rb.moment_1[1],
-                       rb.moment_1[2], rb.moment_2[0], rb.moment_2[1], rb.moment_2[2],
-                       ob.opening_I, ob.delta_sb, ob.delta_t, ob.opening_II, ob.K_II,
-                       mb.opening, mb.stiffness, mb.elastic_limit, mb.fracture_energy,
-                       mb.fracture_energy_I, mb.fracture_energy_II, rb.undamaged_energy.axial,
-                       rb.undamaged_energy.bending, rb.undamaged_energy.torsion};
-      const T want[] = {ra.force_1[0], ra.force_1[1], ra.force_1[2], ra.moment_1[0], ra.moment_1[1],
-                        ra.moment_1[2], ra.moment_2[0], ra.moment_2[1], ra.moment_2[2],
-                        oa.opening_I, oa.delta_sb, oa.delta_t, oa.opening_II, oa.K_II,
-                        ma.opening, ma.stiffness, ma.elastic_limit, ma.fracture_energy,
-                        ma.fracture_energy_I, ma.fracture_energy_II, ra.undamaged_energy.axial,
-                        ra.undamaged_energy.bending, ra.undamaged_energy.torsion};
+      // Every output of a step, in one order.
+      auto outputs = [](const dbm::beam_step_result<T>& r) {
+        const auto& o = r.openings;
+        const auto& m = r.mixed;
+        const auto& u = r.undamaged_energy;
+        return std::array<T, 23>{r.force_1[0], r.force_1[1], r.force_1[2], r.moment_1[0], r.moment_1[1],
+                                 r.moment_1[2], r.moment_2[0], r.moment_2[1], r.moment_2[2],
+                                 o.opening_I, o.delta_sb, o.delta_t, o.opening_II, o.K_II,
+                                 m.opening, m.stiffness, m.elastic_limit, m.fracture_energy,
+                                 m.fracture_energy_I, m.fracture_energy_II, u.axial, u.bending, u.torsion};
+      };
+      const std::array<T, 23> got = outputs(rb), want = outputs(ra);
       for (std::size_t i = 0; i < std::size(got); ++i) mismatches += !same_bits(got[i], want[i]);
       std::array<T, 32> sa{}, sb{};
       std::size_t na = 0, nb = 0;
