@@ -22,7 +22,12 @@ fuzz() {
 }
 if [ "${1:-}" = "--sanitize" ]; then
   dir=build-asan
-  flags="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+  # Line tables only (-g1, no variable tracking): enough for the reports' stack
+  # traces. The kernels are not forced inline (DBM_INLINE): the vector loop is
+  # not what this build checks, and inlining it into every test's
+  # instantiation made one suite take half an hour to compile.
+  flags="-O1 -g1 -fno-var-tracking -fsanitize=address,undefined -fno-sanitize-recover=all"
+  flags+=" -fno-omit-frame-pointer -DDBM_INLINE=inline"
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="$flags" \
     -DDBM_BUILD_BENCHMARKS=OFF -DDBM_BUILD_EXAMPLES=OFF >/dev/null
   cmake --build "$dir" -j"$jobs"
@@ -33,8 +38,10 @@ elif [ "${1:-}" = "--fuzz" ]; then
   fuzz
 else
   dir=build-test
-  # RelWithDebInfo without NDEBUG: optimised, with the kernels' debug assertions.
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g" >/dev/null
+  # RelWithDebInfo without NDEBUG: optimised, with the kernels' debug assertions;
+  # line tables only (-g1; full -g doubles the build's time).
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -fno-var-tracking" >/dev/null
   cmake --build "$dir" -j"$jobs"
   ctest --test-dir "$dir" -j"$jobs" --output-on-failure
   fuzz

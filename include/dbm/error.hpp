@@ -25,10 +25,14 @@
 /// The small kernels a beam loop calls: always inlined (GCC, Clang), so that
 /// the loop stays one vectorisable body (beam_arrays.hpp) even in translation
 /// units with many instantiations, where the compiler's inlining budget runs out.
+/// A build may define it (e.g. as plain `inline`) when it does not need the
+/// vector loop, such as a sanitizer build, whose compile time it dominates.
+#ifndef DBM_INLINE
 #if defined(__GNUC__)
 #define DBM_INLINE inline __attribute__((always_inline))
 #else
 #define DBM_INLINE inline
+#endif
 #endif
 
 /// Before the kernel's 3-component loops: unrolled completely before the
