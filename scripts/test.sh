@@ -24,8 +24,8 @@ if [ "${1:-}" = "--sanitize" ]; then
   dir=build-asan
   # Line tables only (-g1, no variable tracking): enough for the reports' stack
   # traces. The kernels are not forced inline (DBM_INLINE): the vector loop is
-  # not what this build checks, and inlining it into every test's
-  # instantiation made one suite take half an hour to compile.
+  # not what this build checks, and inlining it into every test's instantiation
+  # dominated the build's time (docs/robustness.md, "Sanitizers").
   flags="-O1 -g1 -fno-var-tracking -fsanitize=address,undefined -fno-sanitize-recover=all"
   flags+=" -fno-omit-frame-pointer -DDBM_INLINE=inline"
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="$flags" \
@@ -39,7 +39,7 @@ elif [ "${1:-}" = "--fuzz" ]; then
 else
   dir=build-test
   # RelWithDebInfo without NDEBUG: optimised, with the kernels' debug assertions;
-  # line tables only (-g1; full -g doubles the build's time).
+  # line tables only (-g1: full -g's variable tracking is most of the compile time).
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -fno-var-tracking" >/dev/null
   cmake --build "$dir" -j"$jobs"
