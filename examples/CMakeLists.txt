@@ -21,4 +21,9 @@ if(DBM_BUILD_TESTS AND TARGET dbm::specimen)
   add_test(NAME example_restart_after_kill
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/examples/restart_after_kill.sh
                    $<TARGET_FILE:cylinder_tension> ${CMAKE_CURRENT_BINARY_DIR}/restart_after_kill)
+  # --protected-ends with the paper's model and with the energy-conjugate law
+  # (docs/verification.md section 7); other effects refused.
+  add_test(NAME example_protected_ends_effects
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/examples/protected_ends_effects.sh
+                   $<TARGET_FILE:cylinder_tension> ${CMAKE_CURRENT_BINARY_DIR}/protected_ends_effects)
 endif()

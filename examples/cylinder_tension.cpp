@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
   dbm::examples::add_friction_option(app, o.friction);
   app.add_option("--protected-ends", o.protected_ends,
                  "non-damageable end layers: F_D = 0 in the end groups' depth, a smoothstep to 1 over this "
-                 "length beyond (m; 0: off)")
+                 "length beyond (m; 0: off; with --effects all or energy_conjugate)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   dbm::examples::apply_lattice_calibration(app, lattice, o);
@@ -107,9 +107,16 @@ int main(int argc, char** argv) {
     namespace cv = dbm::curvilinear;
     effects = dbm::examples::effects_with_friction(effects, o.friction);
     if (o.protected_ends > 0) {
-      if (effects != "all" || o.damping > 0 || rule != "second_order" || precision != "double")
+      // F_D of the end layers needs effect::damage_factor: compiled for the
+      // paper's model and the energy-conjugate law only (each combination is
+      // one more compiled model), the two the lattice comparisons need.
+      if ((effects != "all" && effects != "energy_conjugate") || o.damping > 0 || rule != "second_order" ||
+          precision != "double")
         throw dbm::parameter_error("protected_ends", o.protected_ends,
-                                   "0 with --effects, --damping, --rule or --precision");
+                                   "0 with --effects other than all and energy_conjugate, --damping, --rule "
+                                   "or --precision");
+      if (effects == "energy_conjugate")
+        return run<dbm::model<fx::all | fx::energy_conjugate | fx::damage_factor>>(opt, o, lattice, effects);
       return run<dbm::model<fx::all | fx::damage_factor>>(opt, o, lattice, effects);
     }
     if (effects != "all") {
