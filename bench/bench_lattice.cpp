@@ -255,7 +255,7 @@ void BM_skip(benchmark::State& state) {
 // One beam at a time, as a host's own force loop calls the kernel, over the
 // lattice's beams at the same states, the loads added to per-element force
 // and torque arrays as a host does: update_beam (one_beam_step, which
-// branches past the law for a beam far below its elastic limit) against the
+// branches past the law for a beam below its elastic limit) against the
 // same wrapper over the branch-free beam_step (what update_beam ran before).
 template <bool Branching>
 dbm::beam_end_loads<double> one_beam(dbm::damaging_beam<double>& b, const dbm::element_state<double>& e1,
@@ -292,7 +292,9 @@ void BM_one_beam(benchmark::State& state) {
     }
   };
   pass();
-  long far = 0, near = 0;  // beams whose law update_beam skips: far below the limit, below it
+  // Beams whose law update_beam skips: far below the limit (undamaged), within
+  // the same margin (damaged or broken: the law idle), below the limit.
+  long far = 0, idle = 0, near = 0;
   for (const auto& b : beams) {
     const auto c = dbm::kernel_constants(b);
     const auto& e1 = e[std::size_t(b.bond.i)];
@@ -300,12 +302,15 @@ void BM_one_beam(benchmark::State& state) {
     const auto k = dbm::detail::kinematics_of(c, e1.position.data(), e1.orientation.coeffs().data(),
                                               e2.position.data(), e2.orientation.coeffs().data());
     const dbm::beam_state<double> s0 = dbm::kernel_state(b);
-    const bool f = dbm::detail::far_below_elastic_limit<full>(c, s0, k);
+    const double margin = dbm::detail::one_beam_margin<double>();
+    const bool f = dbm::detail::far_below_elastic_limit<full>(c, s0, k, margin);
+    const bool i = !f && dbm::detail::law_idle<full>(c, s0, k, margin);
     dbm::beam_state<double> s1 = s0;
     const auto m = dbm::beam_step<full>(c, s1, e1.position.data(), e1.orientation.coeffs().data(),
                                         e2.position.data(), e2.orientation.coeffs().data()).mixed;
     far += f;
-    near += !f && dbm::detail::undamaged_below_elastic_limit<full>(s0, k, m);
+    idle += i;
+    near += !f && !i && dbm::detail::undamaged_below_elastic_limit<full>(s0, k, m);
   }
   for (auto _ : state) {
     pass();
@@ -316,7 +321,8 @@ void BM_one_beam(benchmark::State& state) {
   using C = benchmark::Counter;
   state.counters["ns_per_beam"] = C(double(beams.size()) * double(state.iterations()) * 1e-9, C::kIsRate | C::kInvert);
   state.counters["far_below_share"] = double(far) / double(beams.size());
-  state.counters["law_skipped_share"] = double(far + near) / double(beams.size());
+  state.counters["law_idle_share"] = double(idle) / double(beams.size());
+  state.counters["law_skipped_share"] = double(far + idle + near) / double(beams.size());
   state.counters["stress_over_peak"] = r.stress_over_peak;
 }
 

@@ -567,8 +567,10 @@ DBM_INLINE void mixed_stage(const beam_constants<T>& c, beam_step_result<T>& r) 
 }
 
 /// The last part of damage_stage, from r.mixed (mixed_stage): the law (eq
-/// 2-4) and its dissipation, the degraded factors, the closure.
-template <class Model, class T>
+/// 2-4) and its dissipation, the degraded factors, the closure.  Branching
+/// (one_beam_step): the law's branches of damage_step (the same bits); Idle:
+/// for a beam where law_idle holds, idle_damage_step, which needs no r.mixed.
+template <class Model, bool Branching = false, bool Idle = false, class T>
 DBM_INLINE load_factors<T> law_stage(const beam_constants<T>& c, beam_state<T>& s, const beam_kinematics<T>& k,
                                      beam_step_result<T>& r) {
   load_factors<T> out;
@@ -577,7 +579,10 @@ DBM_INLINE load_factors<T> law_stage(const beam_constants<T>& c, beam_state<T>& 
     const T omd_before = s.one_minus_D;
     T omd = omd_before;
     bool broken = s.broken != T(0);
-    damage_step<Model::damage_factor>(omd, broken, r.mixed, c.damage_factor);
+    if constexpr (Idle)
+      idle_damage_step<Model::damage_factor>(omd, broken, c.damage_factor);
+    else
+      damage_step<Model::damage_factor, Branching>(omd, broken, r.mixed, c.damage_factor);
     r.undamaged_energy = energy_split(stiff, k);
     const T transverse = r.undamaged_energy.bending + r.undamaged_energy.torsion;
     // A step from non-finite element states leaves the whole state as it was:
@@ -632,12 +637,12 @@ DBM_INLINE load_factors<T> law_stage(const beam_constants<T>& c, beam_state<T>& 
 }
 
 /// Stages 3-4 whole: its three parts.
-template <class Model, class T>
+template <class Model, bool Branching = false, class T>
 DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T>& s,
                                         const beam_kinematics<T>& k, beam_step_result<T>& r) {
   openings_stage<Model>(c, k, r);
   mixed_stage<Model>(c, r);
-  return law_stage<Model>(c, s, k, r);
+  return law_stage<Model, Branching>(c, s, k, r);
 }
 
 /// The run-time skip of the damage stage (staged_loop<B, W>, beam_arrays.hpp):
@@ -650,25 +655,53 @@ template <class Model>
 inline constexpr bool skippable_damage_stage = Model::damage && !Model::damage_factor && !Model::friction &&
                                                !Model::energy_conjugate && !Model::printed_closure;
 
-/// Whether damage_stage<Model> would leave beam (c, s) with kinematics k
-/// undamaged and give it the factors of undamaged_open_stage: 1 - D = 1, not
-/// broken, both pseudo-mode openings (eq 8-9, the same functions as the stage)
-/// at most 3/8 of their pure-mode elastic limits, so that eq 2's
-/// (a / de_I)^2 + (b / de_II)^2 is at most 0.28, which no rounding brings to 1;
-/// with the default closure, open (L >= L0) or compressed with D_c = 0 (a beam
-/// never damaged: no closure force, no restore).  NaN openings give false.
+/// Both pseudo-mode openings (eq 8-9, the same arithmetic as openings_stage)
+/// at most `margin` of their pure-mode elastic limits; NaN gives false.
 template <class Model, class T>
-DBM_INLINE bool far_below_elastic_limit(const beam_constants<T>& c, const beam_state<T>& s,
-                                        const beam_kinematics<T>& k) {
+DBM_INLINE bool openings_within(const beam_constants<T>& c, const beam_kinematics<T>& k, const T margin) {
   using std::abs;
   T b(0);
   if constexpr (Model::mode_II) b = curvilinear_excess<typename Model::curvilinear_rule>(k.L, k.slopes);
   if constexpr (Model::torsion) b = b + c.radius * abs(k.theta_t);
-  const T margin(0.375);  // exact in binary
+  return (k.elongation <= margin * c.delta_e_I) & (b <= margin * c.delta_e_II);
+}
+
+/// one_beam_step's margin of far_below_elastic_limit: as wide as rounding
+/// allows (exact in binary), so that most beams below their limit take the
+/// branch that forms no openings.
+template <class T>
+DBM_INLINE T one_beam_margin() {
+  return T(0.6875);
+}
+
+/// Whether damage_stage<Model> would leave beam (c, s) with kinematics k
+/// undamaged and give it the factors of undamaged_open_stage: 1 - D = 1, not
+/// broken, both pseudo-mode openings (eq 8-9, the same functions as the stage)
+/// at most `margin` of their pure-mode elastic limits, so that eq 2's
+/// (a / de_I)^2 + (b / de_II)^2 is at most 2 margin^2 (0.28 for the run-time
+/// skip's 3/8, 0.95 for one_beam_step's 11/16), which no rounding of the mixed
+/// mode (a relative few ulp) brings to 1; with the default closure, open
+/// (L >= L0) or compressed with D_c = 0 (a beam never damaged: no closure
+/// force, no restore).  NaN openings give false.  Margins below 1/sqrt(2).
+template <class Model, class T>
+DBM_INLINE bool far_below_elastic_limit(const beam_constants<T>& c, const beam_state<T>& s,
+                                        const beam_kinematics<T>& k, const T margin = T(0.375)) {
   bool contact_free = true;
   if constexpr (Model::onset_closure) contact_free = (k.elongation >= T(0)) | (s.onset_D == T(0));
-  return (s.one_minus_D == T(1)) & (s.broken == T(0)) & contact_free & (k.elongation <= margin * c.delta_e_I) &
-         (b <= margin * c.delta_e_II);
+  return (s.one_minus_D == T(1)) & (s.broken == T(0)) & contact_free & openings_within<Model>(c, k, margin);
+}
+
+/// Whether the law of beam (c, s) does nothing at kinematics k, at any damage
+/// and in contact or not: broken (its law's value is discarded), or both
+/// openings within `margin` of their limits (eq 2 not reached, as in
+/// far_below_elastic_limit).  damage_step then gives what idle_damage_step
+/// gives, without the mixed mode (law_stage<Model, true, true>).  The published
+/// openings: not for effect::energy_conjugate.
+template <class Model, class T>
+DBM_INLINE bool law_idle(const beam_constants<T>& c, const beam_state<T>& s, const beam_kinematics<T>& k,
+                         const T margin) {
+  static_assert(!Model::energy_conjugate, "law_idle: the energy-conjugate modes have other openings");
+  return (s.broken != T(0)) | openings_within<Model>(c, k, margin);
 }
 
 /// Whether the law leaves beam s undamaged for the mixed mode m of its
@@ -760,7 +793,10 @@ DBM_INLINE beam_step_result<T> beam_step(const beam_constants<T>& c, beam_state<
 /// same bits), so that stage is not evaluated: most beams of a lattice are
 /// there most of the time.  Decided in two steps: by far_below_elastic_limit's
 /// margin before the openings (which the skipping path then need not form),
-/// else by the mixed mode itself (undamaged_below_elastic_limit).  In a loop
+/// else by the mixed mode itself (undamaged_below_elastic_limit).  A damaged
+/// or broken beam within the same margin (law_idle: most damaged beams after
+/// the peak, unloading) runs the law's stage without its law nor the mixed
+/// mode, and the law itself branches at its limit and for a broken beam.  In a loop
 /// over many beams a branch per beam would stop the vectoriser (there
 /// staged_loop<B, W> skips whole blocks); for one beam it is the cheaper path.
 /// The openings and the mixed mode are formed inside each branch: where the
@@ -774,11 +810,15 @@ DBM_INLINE beam_step_result<T> one_beam_step(const beam_constants<T>& c, beam_st
   const detail::beam_kinematics<T> k = detail::kinematics_of<true>(c, x1, q1, x2, q2);
   load_factors<T> g;
   if constexpr (detail::skippable_damage_stage<Model>) {
-    if (detail::far_below_elastic_limit<Model>(c, s, k)) {
+    if (detail::far_below_elastic_limit<Model>(c, s, k, detail::one_beam_margin<T>())) {
       detail::openings_stage<Model>(c, k, r);
       detail::mixed_stage<Model>(c, r);
       r.undamaged_energy = detail::energy_split(detail::stiffness_of(c), k);  // as law_stage reports it
       g = detail::undamaged_open_stage<Model>(s, k);
+    } else if (detail::law_idle<Model>(c, s, k, detail::one_beam_margin<T>())) {
+      detail::openings_stage<Model>(c, k, r);
+      detail::mixed_stage<Model>(c, r);
+      g = detail::law_stage<Model, true, true>(c, s, k, r);
     } else {
       detail::openings_stage<Model>(c, k, r);
       detail::mixed_stage<Model>(c, r);
@@ -786,11 +826,19 @@ DBM_INLINE beam_step_result<T> one_beam_step(const beam_constants<T>& c, beam_st
         r.undamaged_energy = detail::energy_split(detail::stiffness_of(c), k);
         g = detail::undamaged_open_stage<Model>(s, k);
       } else {
-        g = detail::law_stage<Model>(c, s, k, r);
+        g = detail::law_stage<Model, true>(c, s, k, r);
       }
     }
+  } else if constexpr (Model::damage && !Model::energy_conjugate) {
+    if (detail::law_idle<Model>(c, s, k, detail::one_beam_margin<T>())) {
+      detail::openings_stage<Model>(c, k, r);
+      detail::mixed_stage<Model>(c, r);
+      g = detail::law_stage<Model, true, true>(c, s, k, r);
+    } else {
+      g = detail::damage_stage<Model, true>(c, s, k, r);
+    }
   } else {
-    g = detail::damage_stage<Model>(c, s, k, r);
+    g = detail::damage_stage<Model, true>(c, s, k, r);
   }
   detail::loads_stage<Model>(c, s, k, g, r.force_1, r.moment_1, r.moment_2);
   return r;

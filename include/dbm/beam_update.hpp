@@ -41,8 +41,8 @@ struct beam_update_result {
 /// carries no beam load; with closure it is a frictionless contact pair
 /// (normal force only).  Preconditions: unit quaternions, distinct positions.
 /// No allocation, no exception.  It runs one_beam_step, which skips the
-/// damage law's work for an undamaged beam below its elastic limit (the same
-/// bits as update_beams); inlined into the host's loop, so that the intermediate
+/// damage law's work for a beam below its elastic limit, undamaged, damaged or
+/// broken (the same bits as update_beams); inlined into the host's loop, so that the intermediate
 /// values a host does not read are not computed.
 template <class Model = model<>, class T>
 DBM_INLINE beam_update_result<T> update_beam(damaging_beam<T>& beam, const element_state<T>& e1,

@@ -67,7 +67,10 @@ DBM_INLINE softening_terms<T> softening_of(const mixed_mode_state<T>& m) {
 /// 1 - D = 0 for a beam far from its cut-off; fuzz/regressions/damage_law).
 /// (A bool beside a T in a returned struct kept it in memory, which stopped
 /// the beam loop's vectorisation: the flag is an out-parameter.)
-template <class T>
+/// Branching (the one-beam kernel, one_beam_step): at or below the elastic
+/// limit (excess 0, NaN openings included) returns the 1 the final select
+/// gives, without the division and the exponential (the same bits).
+template <bool Branching = false, class T>
 DBM_INLINE T damage_law(const mixed_mode_state<T>& m, bool& cut) {
   const softening_terms<T> raw = softening_of(m);
   const T sc = inverse_exponent_scale(T(T(0.5) * raw.N));
@@ -75,6 +78,9 @@ DBM_INLINE T damage_law(const mixed_mode_state<T>& m, bool& cut) {
   const T excess_raw = m.opening - m.elastic_limit;
   const T excess = select(excess_raw > T(0), excess_raw, T(0));
   cut = excess * s.P >= s.N * ln_100<T>();
+  if constexpr (Branching) {
+    if (!(excess > T(0))) return T(1);
+  }
   const T open = select(m.opening > m.elastic_limit, m.opening, m.elastic_limit);
   const T R = T(1) / (open * s.N);
   const T softened = m.elastic_limit * (s.N * R) * kernel_exp(T(-excess * (s.P * (open * R))));
@@ -84,16 +90,14 @@ DBM_INLINE T damage_law(const mixed_mode_state<T>& m, bool& cut) {
   return select(excess > T(0), bounded, T(1));
 }
 
-/// The damage stage: one step of the law from (1 - D, broken): initiation
-/// (eq 2), evolution (eq 3), irreversibility and cut-off (eq 4).  With
-/// Factor, a corrective factor F in [0, 1] on the damage (paper section 4):
-/// D = F D_law, so 1 - D = 1 - F + F (1 - D_law); the beam breaks at the
-/// cut-off only when F = 1, with F < 1 it keeps 1 - F of its stiffness for
+/// The history part of a step of the law, for the law's value at this step
+/// (law = 1 - D_law, cut: past the cut-off): irreversibility and cut-off (eq
+/// 4).  With Factor, a corrective factor F in [0, 1] on the damage (paper
+/// section 4): D = F D_law, so 1 - D = 1 - F + F (1 - D_law); the beam breaks at
+/// the cut-off only when F = 1, with F < 1 it keeps 1 - F of its stiffness for
 /// ever (F = 0: an elastic beam).  A broken beam stays broken with 1 - D = 0.
 template <bool Factor, class T>
-DBM_INLINE void damage_step(T& one_minus_D, bool& broken, const mixed_mode_state<T>& m, const T& F) {
-  bool cut;
-  const T law = damage_law(m, cut);
+DBM_INLINE void apply_law(T& one_minus_D, bool& broken, const T& law, bool cut, const T& F) {
   bool now_broken;
   T fraction;
   if constexpr (Factor) {
@@ -107,6 +111,32 @@ DBM_INLINE void damage_step(T& one_minus_D, bool& broken, const mixed_mode_state
   const T kept = select(fraction < one_minus_D, fraction, one_minus_D);
   one_minus_D = select(now_broken, T(0), kept);
   broken = now_broken;
+}
+
+/// The damage stage: one step of the law from (1 - D, broken): initiation
+/// (eq 2), evolution (eq 3), then apply_law.  Branching (one_beam_step): a
+/// broken beam skips the law, whose value apply_law discards, and the law
+/// branches at its limit (the same bits).
+template <bool Factor, bool Branching = false, class T>
+DBM_INLINE void damage_step(T& one_minus_D, bool& broken, const mixed_mode_state<T>& m, const T& F) {
+  if constexpr (Branching) {
+    if (broken) {
+      one_minus_D = T(0);
+      return;
+    }
+  }
+  bool cut;
+  const T law = damage_law<Branching>(m, cut);
+  apply_law<Factor>(one_minus_D, broken, law, cut, F);
+}
+
+/// damage_step for a beam known to be at or below its elastic limit, without
+/// its mixed mode: the law's 1 and no cut-off (excess 0, and lambda > 0 for
+/// every beam make_pseudo_mode_constants() accepts), or a broken beam, whose
+/// law apply_law discards.  one_beam_step's path for such beams (the same bits).
+template <bool Factor, class T>
+DBM_INLINE void idle_damage_step(T& one_minus_D, bool& broken, const T& F) {
+  apply_law<Factor>(one_minus_D, broken, T(1), false, F);
 }
 }  // namespace detail
 

@@ -193,13 +193,19 @@ void compare_skipping_bits() {
   CHECK(off.runs == 0);  // friction: never looked at
 }
 
-/// one_beam_step (update_beam's, which branches past the law for a beam far
-/// below its elastic limit, and for an undamaged one below it by its mixed
-/// mode) against beam_step (branch-free) on the same beams:
-/// every output bit, the intermediate values included, and the state.  The
+/// one_beam_step (update_beam's, which branches past the law for an undamaged
+/// beam far below its elastic limit, past the mixed mode for a damaged or
+/// broken one within the same margin, past the law for an undamaged one below
+/// its limit by its mixed mode, and inside the law for one at or below its
+/// limit) against beam_step (branch-free) on the same beams:
+/// every output bit, the intermediate values included, and the state.  Every
 /// branch must have been taken and not taken.
+struct one_beam_paths {
+  long skipped = 0, idle = 0, idle_broken = 0;  // far below (margin); the law idle (margin), of those broken
+  long below = 0, evaluated = 0, unloading = 0;  // below by eq 2; the law; of those at or below the limit
+};
 template <class T, class Model>
-void compare_one_beam_step(const history<T>& h, long* skipped, long* evaluated, long* below) {
+void compare_one_beam_step(const history<T>& h, one_beam_paths& paths) {
   const int n = int(h.beams.size());
   std::vector<dbm::beam_constants<T>> c;
   std::vector<dbm::beam_state<T>> a, b;
@@ -215,12 +221,21 @@ void compare_one_beam_step(const history<T>& h, long* skipped, long* evaluated, 
       const T* x2 = e[2 * k + 1].position.data();
       const T* q2 = e[2 * k + 1].orientation.coeffs().data();
       const auto kin = dbm::detail::kinematics_of(c[k], x1, q1, x2, q2);
-      const bool far = dbm::detail::far_below_elastic_limit<Model>(c[k], b[k], kin);
+      const bool far = dbm::detail::skippable_damage_stage<Model> &&
+                       dbm::detail::far_below_elastic_limit<Model>(c[k], b[k], kin, dbm::detail::one_beam_margin<T>());
       const dbm::beam_state<T> before = a[k];
       const dbm::beam_step_result<T> ra = dbm::beam_step<Model>(c[k], a[k], x1, q1, x2, q2);
-      // The second branch: not far below, but the law leaves the beam undamaged.
-      const bool near = !far && dbm::detail::undamaged_below_elastic_limit<Model>(before, kin, ra.mixed);
-      *skipped += far, *below += near, *evaluated += !far && !near;
+      // The second branch: damaged or broken, the openings within the margin.
+      const bool idle = Model::damage && !far &&
+                        dbm::detail::law_idle<Model>(c[k], before, kin, dbm::detail::one_beam_margin<T>());
+      // The third: not within the margin, but the law leaves the beam undamaged.
+      const bool near = dbm::detail::skippable_damage_stage<Model> && !far && !idle &&
+                        dbm::detail::undamaged_below_elastic_limit<Model>(before, kin, ra.mixed);
+      const bool law = !far && !idle && !near;
+      paths.skipped += far, paths.idle += idle, paths.below += near, paths.evaluated += law;
+      paths.idle_broken += idle && before.broken != T(0);
+      // Inside the law: one at or below its limit skips the exponential.
+      paths.unloading += law && !(ra.mixed.opening > ra.mixed.elastic_limit);
       const dbm::beam_step_result<T> rb = dbm::one_beam_step<Model>(c[k], b[k], x1, q1, x2, q2);
       // Every output of a step, in one order.
       auto outputs = [](const dbm::beam_step_result<T>& r) {
@@ -249,25 +264,31 @@ void compare_one_beam_step(const history<T>& h, long* skipped, long* evaluated, 
 template <class T>
 void compare_one_beam_steps() {
   const history<T> gentle(1000, 7, 0.1), fast(1000);
-  long skipped = 0, evaluated = 0, below = 0;
+  one_beam_paths p;
   for (const auto* h : {&gentle, &fast}) {
-    compare_one_beam_step<T, dbm::model<>>(*h, &skipped, &evaluated, &below);
-    compare_one_beam_step<T, dbm::model<fx::damage>>(*h, &skipped, &evaluated, &below);
-    compare_one_beam_step<T, dbm::model<fx::damage | fx::mode_II | fx::torsion>>(*h, &skipped, &evaluated, &below);
-    compare_one_beam_step<T, dbm::model<fx::damage | fx::closure>>(*h, &skipped, &evaluated, &below);
-    compare_one_beam_step<T, dbm::model<fx::all, dbm::curvilinear::gauss_legendre<5>>>(*h, &skipped, &evaluated, &below);
-    compare_one_beam_step<T, dbm::model<fx::all | fx::host_contact>>(*h, &skipped, &evaluated, &below);
+    compare_one_beam_step<T, dbm::model<>>(*h, p);
+    compare_one_beam_step<T, dbm::model<fx::damage>>(*h, p);
+    compare_one_beam_step<T, dbm::model<fx::damage | fx::mode_II | fx::torsion>>(*h, p);
+    compare_one_beam_step<T, dbm::model<fx::damage | fx::closure>>(*h, p);
+    compare_one_beam_step<T, dbm::model<fx::all, dbm::curvilinear::gauss_legendre<5>>>(*h, p);
+    compare_one_beam_step<T, dbm::model<fx::all | fx::host_contact>>(*h, p);
     // Models whose law is never skipped: the branch-free stage, the same bits.
-    compare_one_beam_step<T, dbm::model<fx::all | fx::friction>>(*h, &skipped, &evaluated, &below);
-    compare_one_beam_step<T, dbm::model<fx::all | fx::damage_factor>>(*h, &skipped, &evaluated, &below);
-    compare_one_beam_step<T, dbm::model<fx::all | fx::printed_closure>>(*h, &skipped, &evaluated, &below);
+    compare_one_beam_step<T, dbm::model<fx::all | fx::friction>>(*h, p);
+    compare_one_beam_step<T, dbm::model<fx::all | fx::damage_factor>>(*h, p);
+    compare_one_beam_step<T, dbm::model<fx::all | fx::printed_closure>>(*h, p);
   }
-  CAPTURE(skipped);
-  CAPTURE(below);
-  CAPTURE(evaluated);
-  CHECK(skipped > 10000);    // the branch past the law was taken, far below the limit
-  CHECK(below > 10000);      // and nearer it, from the mixed mode
-  CHECK(evaluated > 10000);  // and so was the law
+  CAPTURE(p.skipped);
+  CAPTURE(p.idle);
+  CAPTURE(p.idle_broken);
+  CAPTURE(p.below);
+  CAPTURE(p.evaluated);
+  CAPTURE(p.unloading);
+  CHECK(p.skipped > 10000);                   // the branch past the law was taken, far below the limit
+  CHECK(p.idle - p.idle_broken > 10000);      // damaged within the margin
+  CHECK(p.idle_broken > 1000);                // broken
+  CHECK(p.below > 1000);                      // nearer the limit, from the mixed mode
+  CHECK(p.evaluated - p.unloading > 10000);   // the law, past its limit
+  CHECK(p.unloading > 1000);                  // and at or below it
 }
 
 }  // namespace
