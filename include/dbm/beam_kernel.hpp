@@ -636,6 +636,17 @@ DBM_INLINE load_factors<T> law_stage(const beam_constants<T>& c, beam_state<T>& 
   return out;
 }
 
+/// Stages 3-4 for a beam where law_idle holds (one_beam_step): the openings
+/// and the mixed mode (for r; a caller that does not read them drops them),
+/// and the law's stage with idle_damage_step.
+template <class Model, class T>
+DBM_INLINE load_factors<T> idle_damage_stage(const beam_constants<T>& c, beam_state<T>& s,
+                                             const beam_kinematics<T>& k, beam_step_result<T>& r) {
+  openings_stage<Model>(c, k, r);
+  mixed_stage<Model>(c, r);
+  return law_stage<Model, true, true>(c, s, k, r);
+}
+
 /// Stages 3-4 whole: its three parts.
 template <class Model, bool Branching = false, class T>
 DBM_INLINE load_factors<T> damage_stage(const beam_constants<T>& c, beam_state<T>& s,
@@ -816,9 +827,7 @@ DBM_INLINE beam_step_result<T> one_beam_step(const beam_constants<T>& c, beam_st
       r.undamaged_energy = detail::energy_split(detail::stiffness_of(c), k);  // as law_stage reports it
       g = detail::undamaged_open_stage<Model>(s, k);
     } else if (detail::law_idle<Model>(c, s, k, detail::one_beam_margin<T>())) {
-      detail::openings_stage<Model>(c, k, r);
-      detail::mixed_stage<Model>(c, r);
-      g = detail::law_stage<Model, true, true>(c, s, k, r);
+      g = detail::idle_damage_stage<Model>(c, s, k, r);
     } else {
       detail::openings_stage<Model>(c, k, r);
       detail::mixed_stage<Model>(c, r);
@@ -830,13 +839,10 @@ DBM_INLINE beam_step_result<T> one_beam_step(const beam_constants<T>& c, beam_st
       }
     }
   } else if constexpr (Model::damage && !Model::energy_conjugate) {
-    if (detail::law_idle<Model>(c, s, k, detail::one_beam_margin<T>())) {
-      detail::openings_stage<Model>(c, k, r);
-      detail::mixed_stage<Model>(c, r);
-      g = detail::law_stage<Model, true, true>(c, s, k, r);
-    } else {
+    if (detail::law_idle<Model>(c, s, k, detail::one_beam_margin<T>()))
+      g = detail::idle_damage_stage<Model>(c, s, k, r);
+    else
       g = detail::damage_stage<Model, true>(c, s, k, r);
-    }
   } else {
     g = detail::damage_stage<Model, true>(c, s, k, r);
   }

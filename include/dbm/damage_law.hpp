@@ -113,23 +113,6 @@ DBM_INLINE void apply_law(T& one_minus_D, bool& broken, const T& law, bool cut, 
   broken = now_broken;
 }
 
-/// The damage stage: one step of the law from (1 - D, broken): initiation
-/// (eq 2), evolution (eq 3), then apply_law.  Branching (one_beam_step): a
-/// broken beam skips the law, whose value apply_law discards, and the law
-/// branches at its limit (the same bits).
-template <bool Factor, bool Branching = false, class T>
-DBM_INLINE void damage_step(T& one_minus_D, bool& broken, const mixed_mode_state<T>& m, const T& F) {
-  if constexpr (Branching) {
-    if (broken) {
-      one_minus_D = T(0);
-      return;
-    }
-  }
-  bool cut;
-  const T law = damage_law<Branching>(m, cut);
-  apply_law<Factor>(one_minus_D, broken, law, cut, F);
-}
-
 /// damage_step for a beam known to be at or below its elastic limit, without
 /// its mixed mode: the law's 1 and no cut-off (excess 0, and lambda > 0 for
 /// every beam make_pseudo_mode_constants() accepts), or a broken beam, whose
@@ -138,6 +121,24 @@ template <bool Factor, class T>
 DBM_INLINE void idle_damage_step(T& one_minus_D, bool& broken, const T& F) {
   apply_law<Factor>(one_minus_D, broken, T(1), false, F);
 }
+
+/// The damage stage: one step of the law from (1 - D, broken): initiation
+/// (eq 2), evolution (eq 3), then apply_law.  Branching (one_beam_step): a
+/// broken beam skips the law, whose value apply_law discards, and the law
+/// branches at its limit (the same bits).
+template <bool Factor, bool Branching = false, class T>
+DBM_INLINE void damage_step(T& one_minus_D, bool& broken, const mixed_mode_state<T>& m, const T& F) {
+  if constexpr (Branching) {
+    if (broken) {
+      idle_damage_step<Factor>(one_minus_D, broken, F);
+      return;
+    }
+  }
+  bool cut;
+  const T law = damage_law<Branching>(m, cut);
+  apply_law<Factor>(one_minus_D, broken, law, cut, F);
+}
+
 }  // namespace detail
 
 /// lambda of eq 3: the softening length of the exponential law (opening unit).
