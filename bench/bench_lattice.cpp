@@ -256,11 +256,15 @@ void BM_skip(benchmark::State& state) {
 // lattice's beams at the same states, the loads added to per-element force
 // and torque arrays as a host does: update_beam (one_beam_step, which
 // branches past the law for a beam below its elastic limit) against the
-// same wrapper over the branch-free beam_step (what update_beam ran before).
-template <bool Branching>
+// same wrapper over the branch-free beam_step (what update_beam ran before),
+// and update_beam on the kernel's own structs, a host that keeps each beam's
+// kernel_constants (formed once) and beam_state: what the overload on
+// damaging_beam's conversions from and to the kernel's structs cost.
+enum class one_beam_path { update_beam, beam_step, kernel_structs };
+template <one_beam_path Path>
 dbm::beam_end_loads<double> one_beam(dbm::damaging_beam<double>& b, const dbm::element_state<double>& e1,
                                      const dbm::element_state<double>& e2) {
-  if constexpr (Branching) {
+  if constexpr (Path == one_beam_path::update_beam) {
     return dbm::update_beam<full>(b, e1, e2).loads;
   } else {
     const dbm::beam_constants<double> c = dbm::kernel_constants(b);
@@ -275,20 +279,36 @@ dbm::beam_end_loads<double> one_beam(dbm::damaging_beam<double>& b, const dbm::e
     return l;
   }
 }
-template <bool Branching>
+struct kernel_beam {
+  int i, j;
+  dbm::beam_constants<double> c;
+  dbm::beam_state<double> s;
+};
+template <one_beam_path Path>
 void BM_one_beam(benchmark::State& state) {
   const run_state& r = tension_states().at(std::size_t(state.range(0)));
   std::vector<dbm::damaging_beam<double>> beams = r.one;
+  std::vector<kernel_beam> structs;
+  for (const auto& b : beams) structs.push_back({b.bond.i, b.bond.j, dbm::kernel_constants(b), dbm::kernel_state(b)});
   const auto& e = r.elements;
   std::vector<Eigen::Vector3d> force(e.size()), torque(e.size());
   auto pass = [&] {
     for (auto& f : force) f.setZero();
     for (auto& m : torque) m.setZero();
-    for (auto& b : beams) {
-      const auto i = std::size_t(b.bond.i), j = std::size_t(b.bond.j);
-      const dbm::beam_end_loads<double> l = one_beam<Branching>(b, e[i], e[j]);
-      force[i] += l.force_1, torque[i] += l.moment_1;
-      force[j] += l.force_2, torque[j] += l.moment_2;
+    if constexpr (Path == one_beam_path::kernel_structs) {
+      for (auto& b : structs) {
+        const auto i = std::size_t(b.i), j = std::size_t(b.j);
+        const dbm::beam_end_loads<double> l = dbm::update_beam<full>(b.c, b.s, e[i], e[j]).loads;
+        force[i] += l.force_1, torque[i] += l.moment_1;
+        force[j] += l.force_2, torque[j] += l.moment_2;
+      }
+    } else {
+      for (auto& b : beams) {
+        const auto i = std::size_t(b.bond.i), j = std::size_t(b.bond.j);
+        const dbm::beam_end_loads<double> l = one_beam<Path>(b, e[i], e[j]);
+        force[i] += l.force_1, torque[i] += l.moment_1;
+        force[j] += l.force_2, torque[j] += l.moment_2;
+      }
     }
   };
   pass();
@@ -394,8 +414,11 @@ DBM_BENCH_SKIP(staged)
 DBM_BENCH_SKIP(skip_4)
 DBM_BENCH_SKIP(skip_8)
 DBM_BENCH_SKIP(skip_16)
-BENCHMARK_TEMPLATE(BM_one_beam, true)->Name("BM_one_beam<update_beam>")->Apply(run_states);
-BENCHMARK_TEMPLATE(BM_one_beam, false)->Name("BM_one_beam<beam_step>")->Apply(run_states);
+BENCHMARK_TEMPLATE(BM_one_beam, one_beam_path::update_beam)->Name("BM_one_beam<update_beam>")->Apply(run_states);
+BENCHMARK_TEMPLATE(BM_one_beam, one_beam_path::beam_step)->Name("BM_one_beam<beam_step>")->Apply(run_states);
+BENCHMARK_TEMPLATE(BM_one_beam, one_beam_path::kernel_structs)
+    ->Name("BM_one_beam<kernel_structs>")
+    ->Apply(run_states);
 BENCHMARK_TEMPLATE(BM_plain_elastic_beam_loop, double)
     ->Name("BM_plain_elastic_beams<double>")
     ->Apply(sizes_one_thread);

@@ -453,6 +453,25 @@ struct via_update_beam {
   }
 };
 
+/// update_beam on the kernel's own structs, as a host that keeps each beam's
+/// kernel_constants and beam_state calls it.
+struct via_kernel_structs {
+  static constexpr const char* name = "update_beam on kernel structs";
+  template <class Model, class T>
+  static void step(std::vector<dbm::damaging_beam<T>>& beams, const std::vector<dbm::element_state<T>>& e,
+                   std::vector<loads<T>>& out) {
+    out.resize(beams.size());
+    for (std::size_t k = 0; k < beams.size(); ++k) {
+      auto& b = beams[k];
+      const dbm::beam_constants<T> c = dbm::kernel_constants(b);
+      dbm::beam_state<T> s = dbm::kernel_state(b);
+      const auto r = dbm::update_beam<Model>(c, s, e[b.bond.i], e[b.bond.j]);
+      dbm::set_kernel_state(b, s);
+      out[k] = {r.loads.force_1, r.loads.moment_1, r.loads.moment_2};
+    }
+  }
+};
+
 /// update_beams over arrays of Pad beams (Pad = 1: one call per beam; else
 /// the batch repeated up to Pad beams, one call, so that the vector loop and
 /// its remainder both run).
@@ -519,6 +538,7 @@ double load_scale(const dbm::damaging_beam<T>& b) {
 
 #define DBM_CONTRACT_ENTRIES                                                                          \
   std::pair<float, via_update_beam>, std::pair<double, via_update_beam>,                              \
+      std::pair<float, via_kernel_structs>, std::pair<double, via_kernel_structs>,                    \
       std::pair<float, via_update_beams<1>>, std::pair<double, via_update_beams<1>>,                  \
       std::pair<float, via_update_beams<4097>>, std::pair<double, via_update_beams<4097>>,            \
       std::pair<float, via_update_beams<4097, dbm::fused_loop>>,                                      \
