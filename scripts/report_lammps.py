@@ -24,9 +24,9 @@ BEGIN, END = "<!-- BEGIN lammps-table", "<!-- END lammps-table -->"
 
 # name, lammps_tension options
 CASES = [
-    ("300 elements, to failure (the ctest case)",
+    ("300 elements, to 4e-3 of strain (the ctest case)",
      ["--elements", "300", "--speed", "0.5", "--max-strain", "4e-3", "--drift", "10", "--samples", "100"]),
-    ("1700 elements, to failure", ["--elements", "1700", "--speed", "0.5", "--max-strain", "4e-3",
+    ("1700 elements, to 4e-3 of strain", ["--elements", "1700", "--speed", "0.5", "--max-strain", "4e-3",
                                    "--drift", "10", "--samples", "100"]),
     ("5700 elements, 0.3 x peak strain", ["--elements", "5700", "--speed", "0.5", "--max-strain", "5e-5",
                                           "--samples", "10"]),

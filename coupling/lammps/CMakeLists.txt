@@ -59,6 +59,19 @@ if(DBM_BUILD_TESTS)
   add_test(NAME lammps_tension_np2
            COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
                    $<TARGET_FILE:lammps_tension> ${case} --out ${dir}/np2)
+  # The state written to the slots at every step (lammps_tension's default is
+  # every 10, with LAMMPS re-neighbouring every 10): the same bytes.
+  add_test(NAME lammps_tension_np2_write_every_step
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
+                   $<TARGET_FILE:lammps_tension> ${case} --write-state-every 1 --out ${dir}/np2_write_every_step)
+  # Re-neighbouring at every step while the state is written every 10: atoms
+  # move between two writes, and the run must stop and say why.
+  add_test(NAME lammps_tension_write_every_mismatch
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 ${MPIEXEC_PREFLAGS}
+                   $<TARGET_FILE:lammps_tension> ${case} --write-state-every 10 --neigh-every 1
+                   --out ${dir}/write_every_mismatch)
+  set_tests_properties(lammps_tension_write_every_mismatch PROPERTIES PROCESSORS 2
+                       PASS_REGULAR_EXPRESSION "whose beam state was not written to the slots yet")
   # Ghosts shorter than the beams: the run must stop and say why, not go on
   # without the beams whose partner is missing.
   add_test(NAME lammps_tension_short_ghosts
@@ -67,17 +80,20 @@ if(DBM_BUILD_TESTS)
   set_tests_properties(lammps_tension_short_ghosts PROPERTIES PROCESSORS 2
                        PASS_REGULAR_EXPRESSION "is neither local nor a ghost here; comm_modify cutoff")
   set_tests_properties(lammps_tension_np1 lammps_tension_np2 lammps_tension_short_ghosts
+                       lammps_tension_np2_write_every_step lammps_tension_write_every_mismatch
                        PROPERTIES ENVIRONMENT "${mpi_env}")
-  set_tests_properties(lammps_tension_np2 PROPERTIES PROCESSORS 2)
+  set_tests_properties(lammps_tension_np2 lammps_tension_np2_write_every_step PROPERTIES PROCESSORS 2)
   set_tests_properties(lammps_tension_reference PROPERTIES FIXTURES_SETUP lammps_ref)
   set_tests_properties(lammps_tension_np1 PROPERTIES FIXTURES_SETUP lammps_np1)
   set_tests_properties(lammps_tension_np2 PROPERTIES FIXTURES_SETUP lammps_np2)
+  set_tests_properties(lammps_tension_np2_write_every_step PROPERTIES FIXTURES_SETUP lammps_np2_every_step)
   find_program(DBM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
   if(DBM_PYTHON3)
     add_test(NAME lammps_tension_compare
              COMMAND ${DBM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.py
-                     --reference ${dir}/reference --json ${dir}/compare.json ${dir}/np1 ${dir}/np2)
+                     --reference ${dir}/reference --json ${dir}/compare.json ${dir}/np1 ${dir}/np2
+                     ${dir}/np2_write_every_step)
     set_tests_properties(lammps_tension_compare PROPERTIES
-                         FIXTURES_REQUIRED "lammps_ref;lammps_np1;lammps_np2")
+                         FIXTURES_REQUIRED "lammps_ref;lammps_np1;lammps_np2;lammps_np2_every_step")
   endif()
 endif()

@@ -26,7 +26,10 @@
 //      the partner (local or ghost): the two ranks holding a beam do the same
 //      arithmetic on the same bits and evolve the same damage;
 //   3. each local atom sums its slots in slot order (independent of ranks and
-//      atom order) into fexternal (overwritten) and torque (added).
+//      atom order) into fexternal (overwritten) and torque (added);
+//   4. the beams' new state goes to their slots at every step, or with
+//      write_state_every(K) only before LAMMPS may next move atoms (the batch
+//      keeps it in between: the same bits).
 // Ghost forces are never sent to their owners: a beam between atoms on two
 // ranks is evaluated on both, each keeping its own end.
 #pragma once
@@ -94,11 +97,29 @@ public:
   beam_coupling(const beam_coupling&) = delete;
   beam_coupling& operator=(const beam_coupling&) = delete;
 
-  /// Any command may change the atoms or their slots: the next step rebuilds
-  /// its batch of beams from the slots.
+  /// Any command may change the atoms or their slots: the state of the last
+  /// step goes to the slots first, and the next step rebuilds its batch of
+  /// beams from them.
   void command(const std::string& c) {
+    commit_state();
     batch_valid_ = false;
     lammps::command(lmp_, c);
+  }
+
+  /// Writes the beams' state to the slots only at the steps after which LAMMPS
+  /// may re-neighbour (and so move atoms with their slots): the steps n with
+  /// (n + 1) a multiple of `steps`, and before any command().  The default, 1,
+  /// writes it at every step.  steps > 1 needs LAMMPS to re-neighbour only at
+  /// steps that are multiples of it: `neigh_modify every <steps> delay 0`
+  /// (or a delay that is a multiple of it) and the first run's set-up at such
+  /// a step.  The state stays exact either way (the batch keeps it between the
+  /// writes); if the atoms change at a step whose state was not written, the
+  /// run stops and says so.  Why: the state is scattered over the per-atom slots
+  /// (two per beam), and writing it is most of what the callback costs beyond
+  /// the kernel on a large lattice (docs/lammps.md).
+  void write_state_every(int steps) {
+    if (steps < 1) throw parameter_error("write_state_every", double(steps), ">= 1");
+    write_every_ = steps;
   }
 
   /// Per-atom storage: the quaternion (ghost yes: the partner's orientation is
@@ -240,6 +261,7 @@ public:
 
   /// Collective.  Broken beams (each counted by the owner of its lower tag).
   long broken_count() const {
+    commit_state();
     long here = 0;
     for_each_owned_beam([&](int, const double* s) { here += slot_state(s).broken != 0.0; });
     long all = 0;
@@ -253,6 +275,7 @@ public:
   /// rank: for tests and the end of modest runs.
   static constexpr int state_width = int(beam_state<double>::count);
   std::vector<double> beam_states() const {
+    commit_state();
     std::vector<double> here(state_width * std::size_t(beam_count_), 0.0), all(here.size());
     for_each_owned_beam([&](int b, const double* s) {
       for (int k = 0; k < state_width; ++k) here[state_width * std::size_t(b) + k] = s[beam_constant_width + k];
@@ -289,6 +312,7 @@ public:
   /// mirror slots of beams whose two atoms are on one rank; returns the number
   /// of inconsistent slots over all ranks (0: the storage survived migration).
   long verify(const std::vector<damaging_beam<double>>& beams) const {
+    commit_state();
     const int nlocal = lammps_extract_setting(lmp_, "nlocal");
     const int* tag = static_cast<int*>(lammps_extract_atom(lmp_, "id"));
     int** link = static_cast<int**>(lammps_extract_atom(lmp_, "i2_dbm_link"));
@@ -415,6 +439,18 @@ private:
     // and state, in the same order: the same bits.
     const bool same_atoms = batch_valid_ && nlocal == batch_nlocal_ && std::size_t(nall) == batch_tags_.size() &&
                             std::equal(tag, tag + nall, batch_tags_.begin());
+    if (!same_atoms && pending_) {
+      std::ostringstream os;
+      os << "step " << step << ": LAMMPS moved atoms after step " << pending_step_
+         << ", whose beam state was not written to the slots yet: write_state_every(" << write_every_
+         << ") needs LAMMPS to re-neighbour only at steps that are multiples of " << write_every_
+         << " (neigh_modify every " << write_every_ << " delay 0), and a command that moves atoms "
+         << "(a run's set-up, balance) issued through beam_coupling::command()";
+      abort_run(os.str());
+    }
+    // A set-up call (a run without pre, through lammps::command): the next step
+    // starts from the slots, so the last step's state goes there first.
+    if (!new_step) commit_state();
     if (!same_atoms) {
       // Tag -> index, local atoms first (no lammps_map_atom in this LAMMPS).
       index_.assign(std::size_t(natoms_) + 1, -1);
@@ -476,19 +512,19 @@ private:
     batch_loads_.resize(batch_.size());
     update_beams<Model>(batch_, 0, batch_.size(), positions_.data(), orientations_.data(), batch_loads_);
     // A set-up call's state is not committed to the slots (below): the next
-    // step starts again from them.
+    // step starts again from them.  A step's is, at once or (write_state_every)
+    // before LAMMPS may next move atoms; the batch keeps it meanwhile.
     batch_valid_ = new_step;
+    if (new_step) {
+      evaluations_ += long(queued_.size());
+      pending_ = true, pending_step_ = step;
+      if ((step + 1) % write_every_ == 0) commit_state();
+    }
     for (std::size_t k = 0; k < queued_.size(); ++k) {
       const queued_beam& b = queued_[k];
       const double f1[3] = {batch_loads_.fx[k], batch_loads_.fy[k], batch_loads_.fz[k]};
       const double m1[3] = {batch_loads_.m1x[k], batch_loads_.m1y[k], batch_loads_.m1z[k]};
       const double m2[3] = {batch_loads_.m2x[k], batch_loads_.m2y[k], batch_loads_.m2z[k]};
-      if (new_step) {
-        ++evaluations_;
-        const beam_state<double> st = batch_.state(k);
-        store_slot_state(st, slot[b.atom] + beam_slot_width * b.slot);
-        if (b.partner >= 0) store_slot_state(st, slot[b.partner] + beam_slot_width * b.partner_slot);
-      }
       double* la = &loads_[(std::size_t(b.atom) * slots_ + b.slot) * 6];
       for (int d = 0; d < 3; ++d) {
         la[d] = b.atom_first ? f1[d] : -f1[d];
@@ -535,6 +571,21 @@ private:
     }
   }
 
+  /// The batch's state of the last step into the slots of its beams (both
+  /// slots of a beam with its two atoms here), if not written yet.  The slots
+  /// are LAMMPS's memory: const for the readers of the slots, which call it.
+  void commit_state() const {
+    if (!pending_) return;
+    double** slot = static_cast<double**>(lammps_extract_atom(lmp_, "d2_dbm_beam"));
+    for (std::size_t k = 0; k < queued_.size(); ++k) {
+      const queued_beam& b = queued_[k];
+      const beam_state<double> st = batch_.state(k);
+      store_slot_state(st, slot[b.atom] + beam_slot_width * b.slot);
+      if (b.partner >= 0) store_slot_state(st, slot[b.partner] + beam_slot_width * b.partner_slot);
+    }
+    pending_ = false;
+  }
+
   /// A beam queued for the batched kernel: the atom and slot that evaluate it,
   /// and the partner's (when local: -1 otherwise).
   struct queued_beam {
@@ -548,6 +599,10 @@ private:
   std::vector<int> batch_tags_;
   int batch_nlocal_ = -1;
   bool batch_valid_ = false;
+  // The batch's state is newer than the slots' (since the step pending_step_).
+  mutable bool pending_ = false;
+  long pending_step_ = 0;
+  int write_every_ = 1;
   beam_load_arrays<double> batch_loads_;
   std::vector<queued_beam> queued_;
   std::vector<double> positions_, orientations_;

@@ -47,6 +47,11 @@ struct settings {
   double skin_ratio = 1e-3;  // neighbour skin / minimum distance: re-neighbours often
   double cutoff_ratio = 1.5; // ghost cutoff / longest rest length (plus the skin)
   double drift = 0;          // m/s: rigid velocity along z superposed, so that atoms migrate
+  // The beams' state written to the per-atom slots every K steps, LAMMPS
+  // re-neighbouring every K steps (neigh_every 0: the same K); K = 10 costs one
+  // step in ten of scattered writes (docs/lammps.md) and changes no bit.
+  int write_every = 10;
+  int neigh_every = 0;
   std::string out = "results/lammps_tension";
   bool reference = false;
 };
@@ -253,7 +258,12 @@ int run_lammps(const settings& st, int rank, int ranks) {
   cmd("comm_modify mode single cutoff " + num(st.cutoff_ratio * coupling.max_beam_length() + skin) +
       " vel yes");
   cmd("neighbor " + num(skin) + " bin");
-  cmd("neigh_modify every 1 delay 0 check yes");
+  // Atoms (and their beam slots) move only when LAMMPS re-neighbours: at
+  // steps that are multiples of neigh_every, after which the coupling writes
+  // the state (write_state_every refuses the mismatch at run time).
+  const int neigh_every = st.neigh_every > 0 ? st.neigh_every : st.write_every;
+  cmd("neigh_modify every " + std::to_string(neigh_every) + " delay 0 check yes");
+  coupling.write_state_every(st.write_every);
   cmd("timestep " + num(dt));
   cmd("group bottom type 2");
   cmd("group top type 3");
@@ -340,6 +350,8 @@ int run_lammps(const settings& st, int rank, int ranks) {
     j["callback_ns_per_atom_step"] = 1e9 * max_callback_s / (double(n) * double(steps));
     j["batch_rebuilds"] = max_rebuilds;  // most on any rank
     j["skin_m"] = skin;
+    j["write_state_every"] = st.write_every;
+    j["neigh_every"] = neigh_every;
     j["migrated_elements"] = migrated;
     j["inconsistent_slots"] = inconsistent;
     write_summary(st.out, j);
@@ -375,6 +387,13 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--drift", st.drift, "rigid velocity along z superposed on the specimen, m/s (atoms "
                  "then cross the ranks' sub-domains)")->capture_default_str();
+  app.add_option("--write-state-every", st.write_every,
+                 "write the beams' state to the per-atom slots every K steps (LAMMPS re-neighbours every K "
+                 "steps; the results do not depend on K)")->capture_default_str()->check(CLI::PositiveNumber);
+  app.add_option("--neigh-every", st.neigh_every,
+                 "LAMMPS's neigh_modify every (0: --write-state-every's; another value that is not a "
+                 "multiple of it stops the run once atoms move between two writes)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--out", st.out, "output directory")->capture_default_str();
   app.add_flag("--reference", st.reference, "run dbm's reference integrator instead (one rank)");
   int status = 0;
