@@ -457,9 +457,9 @@ private:
       for (int a = 0; a < nall; ++a)
         if (index_[tag[a]] < 0) index_[tag[a]] = a;
 
-      // Every used slot is written below (empty ones are skipped in the sums):
-      // no clearing pass over the buffer.
-      if (loads_.size() < std::size_t(nlocal) * slots_ * 6) loads_.resize(std::size_t(nlocal) * slots_ * 6);
+      // Per local atom and slot, where its load comes from (slot_load_):
+      // empty until the loop below says.
+      slot_load_.assign(std::size_t(nlocal) * slots_, empty_slot);
       batch_.clear();
       queued_.clear();
       for (int a = 0; a < nlocal; ++a) {
@@ -472,7 +472,7 @@ private:
           // closer than L0 (< the ghost cutoff): a partner beyond the ghosts is a
           // fragment that flew away, with no load (its slot keeps zeros).
           if (p < 0 && slot_state(slot[a] + beam_slot_width * s).broken != 0.0) {
-            std::fill_n(&loads_[(std::size_t(a) * slots_ + s) * 6], 6, 0.0);
+            slot_load_[std::size_t(a) * slots_ + s] = zero_load;
             continue;
           }
           if (p < 0) {
@@ -489,8 +489,12 @@ private:
           // Queued for the batched kernel below: the slot's constants and state.
           const double* own = slot[a] + beam_slot_width * s;
           const int e1 = a_first ? a : p, e2 = a_first ? p : a;
+          const int k = int(batch_.size());
           batch_.push_back(e1, e2, slot_constants(own), slot_state(own));
           queued_.push_back(queued_beam{a, s, partner_local ? p : -1, partner_local ? l[1] : -1, a_first});
+          // Element 1 takes (F, M1), element 2 (-F, M2).
+          slot_load_[std::size_t(a) * slots_ + s] = 2 * k + (a_first ? 0 : 1);
+          if (partner_local) slot_load_[std::size_t(p) * slots_ + l[1]] = 2 * k + 1;
         }
       }
       batch_tags_.assign(tag, tag + nall);
@@ -520,31 +524,29 @@ private:
       pending_ = true, pending_step_ = step;
       if ((step + 1) % write_every_ == 0) commit_state();
     }
-    for (std::size_t k = 0; k < queued_.size(); ++k) {
-      const queued_beam& b = queued_[k];
-      const double f1[3] = {batch_loads_.fx[k], batch_loads_.fy[k], batch_loads_.fz[k]};
-      const double m1[3] = {batch_loads_.m1x[k], batch_loads_.m1y[k], batch_loads_.m1z[k]};
-      const double m2[3] = {batch_loads_.m2x[k], batch_loads_.m2y[k], batch_loads_.m2z[k]};
-      double* la = &loads_[(std::size_t(b.atom) * slots_ + b.slot) * 6];
-      for (int d = 0; d < 3; ++d) {
-        la[d] = b.atom_first ? f1[d] : -f1[d];
-        la[3 + d] = b.atom_first ? m1[d] : m2[d];
-      }
-      if (b.partner >= 0) {
-        double* lp = &loads_[(std::size_t(b.partner) * slots_ + b.partner_slot) * 6];
-        for (int d = 0; d < 3; ++d) lp[d] = -f1[d], lp[3 + d] = m2[d];
-      }
-    }
-
     // Per atom, its slots in slot order: the same sum on any number of ranks.
     bool finite = true;
     for (int a = 0; a < nlocal; ++a) {
       Eigen::Vector3d F = Eigen::Vector3d::Zero(), M = Eigen::Vector3d::Zero();
+      // Each slot's load read from the batch's (no per-slot buffer: it was
+      // most of the callback's memory traffic after the state's write-back).
+      const dbm::beam_load_arrays<double>& o = batch_loads_;
       for (int s = 0; s < slots_; ++s) {
-        if (link[a][link_width * s] == 0) continue;
-        const double* la = &loads_[(std::size_t(a) * slots_ + s) * 6];
-        F += Eigen::Vector3d(la[0], la[1], la[2]);
-        M += Eigen::Vector3d(la[3], la[4], la[5]);
+        const int from = slot_load_[std::size_t(a) * slots_ + s];
+        if (from == empty_slot) continue;
+        if (from == zero_load) {
+          F += Eigen::Vector3d(0.0, 0.0, 0.0);
+          M += Eigen::Vector3d(0.0, 0.0, 0.0);
+          continue;
+        }
+        const std::size_t k = std::size_t(from >> 1);
+        if ((from & 1) == 0) {
+          F += Eigen::Vector3d(o.fx[k], o.fy[k], o.fz[k]);
+          M += Eigen::Vector3d(o.m1x[k], o.m1y[k], o.m1z[k]);
+        } else {
+          F += Eigen::Vector3d(-o.fx[k], -o.fy[k], -o.fz[k]);
+          M += Eigen::Vector3d(o.m2x[k], o.m2y[k], o.m2z[k]);
+        }
       }
       if (!(F.allFinite() && M.allFinite())) finite = false;
       for (int d = 0; d < 3; ++d) {
@@ -613,7 +615,11 @@ private:
   double dt_ = 0, max_length_ = 0, callback_seconds_ = 0, callback_cpu_seconds_ = 0;
   long last_step_ = 0, evaluations_ = 0, batch_rebuilds_ = 0;
   std::vector<int> index_, tracked_, tracked_slot_;
-  std::vector<double> loads_, tracked_local_;
+  // Per local atom and slot (rebuilt with the batch): 2 k for the load on
+  // element 1 of batch beam k, 2 k + 1 for element 2, or one of these.
+  static constexpr int empty_slot = -2, zero_load = -1;
+  std::vector<int> slot_load_;
+  std::vector<double> tracked_local_;
   std::vector<int> first_rank_;  ///< per element, the rank that created it
 };
 
