@@ -240,8 +240,60 @@ def alpha_compression_5700_block(out_dir):
         if a8 and earlier:
             b.append(f"* {label}, alpha 8 against the compression table's 5700-element free-end run above "
                      f"(the same options, an earlier build): {a8['peak']:.2f} against {earlier} MPa.")
+    dst = os.path.join(root, "docs", "img", "energy_conjugate_alpha_compression.png")
+    if alpha_compression_plot(out_dir, peaks, dst):
+        b += ["", "![alpha in compression](img/energy_conjugate_alpha_compression.png)"]
     b += ["", BLOCK_END]
     return b
+
+
+def alpha_compression_plot(out_dir, peaks_5700, dst):
+    """Peak against alpha in compression, both laws, 600 / 1700 elements (their
+    runs, or else the document's table) and 5700 (peaks_5700)."""
+    series = {(5700, law): v for law, v in peaks_5700.items()}
+    doc = os.path.join(root, "docs", "energy-conjugate.md")
+    rows = []
+    if os.path.exists(doc):
+        text = open(doc).read()
+        if "| alpha | 600, published: peak (MPa)" in text:
+            part = text.split("| alpha | 600, published: peak (MPa)", 1)[1].split("\n\n", 1)[0]
+            for ln in part.splitlines()[2:]:
+                c = [x.strip() for x in ln.strip().strip("|").split("|")]
+                if len(c) == 5:
+                    rows.append(c)
+    for i, (n, prefix) in enumerate(ALPHA_COMPRESSION):
+        for j, (law, _) in enumerate(LAWS):
+            v = []
+            for al in ALPHA_COMPRESSION_ALPHAS:
+                r = row(load(out_dir, f"{prefix}{al}_{law}"), compression=True)
+                if r and r["holds"]:
+                    v.append((al, r["peak"]))
+                else:
+                    c = next((c for c in rows if c[0] == str(al)), None)
+                    try:
+                        v.append((al, float(c[1 + 2 * i + j])))
+                    except (TypeError, ValueError):
+                        pass
+            if v:
+                series[(n, law)] = v
+    if not series:
+        return False
+    fig, ax = plt.subplots(figsize=(6.5, 4.2), dpi=120)
+    for (n, law), v in sorted(series.items()):
+        label = dict(LAWS)[law]
+        ax.plot([a for a, _ in v], [p for _, p in v], marker="o" if law == "all" else "s",
+                linestyle="-" if law == "all" else "--", label=f"{n} elements, {label}")
+    ax.set_xscale("log", base=2)
+    ax.set_xlabel("alpha")
+    ax.set_ylabel("compressive peak (MPa)")
+    ax.set_title("Alpha in compression, free ends, 12.5 mm/s, seed 1")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(dst), exist_ok=True)
+    fig.savefig(dst)
+    plt.close(fig)
+    return True
 
 
 def write_block(out_dir):
