@@ -187,6 +187,16 @@ def curves(out_dir, names, labels, dst, title, compression=False):
     return True
 
 
+def doc_table_rows():
+    """The cells of every table row of docs/energy-conjugate.md as it stands (the
+    values of runs this machine may not have)."""
+    path = os.path.join(root, "docs", "energy-conjugate.md")
+    if not os.path.exists(path):
+        return []
+    return [[x.strip() for x in ln.strip().strip("|").split("|")]
+            for ln in open(path).read().splitlines() if ln.startswith("|")]
+
+
 def alpha_compression_5700_block(out_dir):
     """The lines of the 5700-element alpha sweep in compression, markers included."""
     # Steps, not wall times: these runs shared the machine with benchmarks,
@@ -198,18 +208,19 @@ def alpha_compression_5700_block(out_dir):
     # Alpha 8 is the compression table's free-end case (the same options): that
     # run's peak from its directory, or else from the document's table.
     table = {}
-    doc = os.path.join(root, "docs", "energy-conjugate.md")
-    if os.path.exists(doc):
-        for ln in open(doc).read().splitlines():
-            c = [x.strip() for x in ln.strip().strip("|").split("|")]
-            if len(c) == 6 and c[0] == "5700" and c[1] == "free":
-                table = {"all": (c[2], c[3]), "energy_conjugate": (c[4], c[5])}
+    for c in doc_table_rows():
+        if len(c) == 6 and c[0] == "5700" and c[1] == "free":
+            table = {"all": (c[2], c[3]), "energy_conjugate": (c[4], c[5])}
+    free = {law: row(load(out_dir, f"compression_5700_free_{law}"), compression=True) for law, _ in LAWS}
+    alpha_8 = {}
     peaks, from_table = {}, False
     for al in ALPHA_COMPRESSION_ALPHAS:
         cells = [str(al)]
         for law, _ in LAWS:
             r = row(load(out_dir, f"{ALPHA_COMPRESSION_5700}{al}_{law}"), compression=True)
-            fr = row(load(out_dir, f"compression_5700_free_{law}"), compression=True) if al == 8 else None
+            fr = free[law] if al == 8 else None
+            if al == 8:
+                alpha_8[law] = r
             if r is None and al == 8 and (fr or law in table):
                 # (+): the compression table's run, not rerun here.
                 pk, err = (f"{fr['peak']:.2f}", fmt(fr["err"], ".1e")) if fr else table[law]
@@ -234,8 +245,7 @@ def alpha_compression_5700_block(out_dir):
                      + (f"; alpha {pk[-1][0]} over alpha {pk[0][0]}: {pk[-1][1] / pk[0][1]:.2f}." if len(pk) > 1 else "."))
     # Alpha 8 is the compression table's free-end case (the same options).
     for law, label in LAWS:
-        a8 = row(load(out_dir, f"{ALPHA_COMPRESSION_5700}8_{law}"), compression=True)
-        fr = row(load(out_dir, f"compression_5700_free_{law}"), compression=True)
+        a8, fr = alpha_8.get(law), free[law]
         earlier = f"{fr['peak']:.2f}" if fr else table.get(law, (None,))[0]
         if a8 and earlier:
             b.append(f"* {label}, alpha 8 against the compression table's 5700-element free-end run above "
@@ -251,16 +261,9 @@ def alpha_compression_plot(out_dir, peaks_5700, dst):
     """Peak against alpha in compression, both laws, 600 / 1700 elements (their
     runs, or else the document's table) and 5700 (peaks_5700)."""
     series = {(5700, law): v for law, v in peaks_5700.items()}
-    doc = os.path.join(root, "docs", "energy-conjugate.md")
-    rows = []
-    if os.path.exists(doc):
-        text = open(doc).read()
-        if "| alpha | 600, published: peak (MPa)" in text:
-            part = text.split("| alpha | 600, published: peak (MPa)", 1)[1].split("\n\n", 1)[0]
-            for ln in part.splitlines()[2:]:
-                c = [x.strip() for x in ln.strip().strip("|").split("|")]
-                if len(c) == 5:
-                    rows.append(c)
+    # The rows of the 600 / 1700 table: alpha and four peaks (five cells; looked up by
+    # their first cell, an alpha, which no other five-cell row starts with).
+    rows = [c for c in doc_table_rows() if len(c) == 5]
     for i, (n, prefix) in enumerate(ALPHA_COMPRESSION):
         for j, (law, _) in enumerate(LAWS):
             v = []
