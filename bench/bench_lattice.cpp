@@ -292,22 +292,22 @@ void BM_one_beam(benchmark::State& state) {
   for (const auto& b : beams) structs.push_back({b.bond.i, b.bond.j, dbm::kernel_constants(b), dbm::kernel_state(b)});
   const auto& e = r.elements;
   std::vector<Eigen::Vector3d> force(e.size()), torque(e.size());
+  auto add = [&](std::size_t i, std::size_t j, const dbm::beam_end_loads<double>& l) {
+    force[i] += l.force_1, torque[i] += l.moment_1;
+    force[j] += l.force_2, torque[j] += l.moment_2;
+  };
   auto pass = [&] {
     for (auto& f : force) f.setZero();
     for (auto& m : torque) m.setZero();
     if constexpr (Path == one_beam_path::kernel_structs) {
       for (auto& b : structs) {
         const auto i = std::size_t(b.i), j = std::size_t(b.j);
-        const dbm::beam_end_loads<double> l = dbm::update_beam<full>(b.c, b.s, e[i], e[j]).loads;
-        force[i] += l.force_1, torque[i] += l.moment_1;
-        force[j] += l.force_2, torque[j] += l.moment_2;
+        add(i, j, dbm::update_beam<full>(b.c, b.s, e[i], e[j]).loads);
       }
     } else {
       for (auto& b : beams) {
         const auto i = std::size_t(b.bond.i), j = std::size_t(b.bond.j);
-        const dbm::beam_end_loads<double> l = one_beam<Path>(b, e[i], e[j]);
-        force[i] += l.force_1, torque[i] += l.moment_1;
-        force[j] += l.force_2, torque[j] += l.moment_2;
+        add(i, j, one_beam<Path>(b, e[i], e[j]));
       }
     }
   };
