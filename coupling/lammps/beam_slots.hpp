@@ -37,11 +37,12 @@ beam_state<T> slot_state(const T* s) {
   for_each_field(st, [&](const char*, T& v) { v = s[k++]; });
   return st;
 }
-/// Only the state changes during a run: write it back.
-template <class T>
+/// Only the state changes during a run, and of it only what Model's kernel
+/// writes (for_each_written_field): write that back.
+template <class Model, class T>
 void store_slot_state(const beam_state<T>& st, T* s) {
-  int k = beam_constant_width;
-  for_each_field(st, [&](const char*, T v) { s[k++] = v; });
+  T* state = s + beam_constant_width;
+  for_each_written_field<Model>(st, [state](const char*, T v, std::size_t i) { state[i] = v; });
 }
 
 /// One beam evaluated from its slot by the shared kernel (beam_step), the
@@ -51,7 +52,7 @@ beam_step_result<T> evaluate_slot(T* s, const T* x1, const T* q1, const T* x2, c
   const beam_constants<T> c = slot_constants(s);
   beam_state<T> st = slot_state(s);
   const beam_step_result<T> r = beam_step<Model>(c, st, x1, q1, x2, q2);
-  store_slot_state(st, s);
+  store_slot_state<Model>(st, s);
   return r;
 }
 

@@ -417,6 +417,15 @@ private:
     // The callback also runs at each run's set-up with the last step's number:
     // the state is then already that step's, only the forces are needed again.
     const bool new_step = step > last_step_;
+    // Element states in the kernel's layout, for update_beams below:
+    // positions x, y, z; quaternions x, y, z, w (the slots store w first).
+    positions_.resize(3 * std::size_t(nall));
+    orientations_.resize(4 * std::size_t(nall));
+    auto to_kernel_layout = [&](int a) {
+      for (int d = 0; d < 3; ++d) positions_[3 * std::size_t(a) + d] = x[a][d];
+      for (int d = 0; d < 3; ++d) orientations_[4 * std::size_t(a) + d] = q[a][d + 1];
+      orientations_[4 * std::size_t(a) + 3] = q[a][0];
+    };
     if (new_step) {
       last_step_ = step;
       for (int a = 0; a < nall; ++a) {
@@ -425,7 +434,10 @@ private:
         Eigen::Quaterniond qa = dq * Eigen::Quaterniond(q[a][0], q[a][1], q[a][2], q[a][3]);
         qa.normalize();
         q[a][0] = qa.w(), q[a][1] = qa.x(), q[a][2] = qa.y(), q[a][3] = qa.z();
+        to_kernel_layout(a);
       }
+    } else {
+      for (int a = 0; a < nall; ++a) to_kernel_layout(a);
     }
 
     // Atoms that left this rank must not leave their old values behind.
@@ -497,6 +509,19 @@ private:
           if (partner_local) slot_load_[std::size_t(p) * slots_ + l[1]] = 2 * k + 1;
         }
       }
+      // Per local atom, its loaded slots in slot order (load_from_ between
+      // load_begin_[a] and load_begin_[a + 1]); a flown-away broken beam's
+      // zero load reads row batch_.size() of the loads, kept at zero.
+      load_begin_.assign(std::size_t(nlocal) + 1, 0);
+      load_from_.clear();
+      for (int a = 0; a < nlocal; ++a) {
+        for (int s = 0; s < slots_; ++s) {
+          const int from = slot_load_[std::size_t(a) * slots_ + s];
+          if (from == empty_slot) continue;
+          load_from_.push_back(from == zero_load ? 2 * int(batch_.size()) : from);
+        }
+        load_begin_[std::size_t(a) + 1] = int(load_from_.size());
+      }
       batch_tags_.assign(tag, tag + nall);
       batch_nlocal_ = nlocal;
       ++batch_rebuilds_;
@@ -504,16 +529,12 @@ private:
 
     // The queued beams through update_beams (beam_arrays.hpp): the kernel
     // update_beam and the reference integrator run, vectorised over the beams
-    // of this rank.  Element states in the kernel's layout: positions x, y, z;
-    // quaternions x, y, z, w (the slots store w first).
-    positions_.resize(3 * std::size_t(nall));
-    orientations_.resize(4 * std::size_t(nall));
-    for (int a = 0; a < nall; ++a) {
-      for (int d = 0; d < 3; ++d) positions_[3 * std::size_t(a) + d] = x[a][d];
-      for (int d = 0; d < 3; ++d) orientations_[4 * std::size_t(a) + d] = q[a][d + 1];
-      orientations_[4 * std::size_t(a) + 3] = q[a][0];
-    }
-    batch_loads_.resize(batch_.size());
+    // of this rank.
+    // One row more than the batch: the zero load of the sums below.
+    batch_loads_.resize(batch_.size() + 1);
+    for (auto* v : {&batch_loads_.fx, &batch_loads_.fy, &batch_loads_.fz, &batch_loads_.m1x, &batch_loads_.m1y,
+                    &batch_loads_.m1z, &batch_loads_.m2x, &batch_loads_.m2y, &batch_loads_.m2z})
+      v->back() = 0.0;
     update_beams<Model>(batch_, 0, batch_.size(), positions_.data(), orientations_.data(), batch_loads_);
     // A set-up call's state is not committed to the slots (below): the next
     // step starts again from them.  A step's is, at once or (write_state_every)
@@ -526,29 +547,27 @@ private:
     }
     // Per atom, its slots in slot order: the same sum on any number of ranks.
     bool finite = true;
+    // Each slot's load read from the batch's (no per-slot buffer: it was
+    // most of the callback's memory traffic after the state's write-back),
+    // without a branch on the end: which end is random from slot to slot.
+    // Element 2's force is -1 times element 1's: the same bits as its negation.
+    const dbm::beam_load_arrays<double>& o = batch_loads_;
+    const double* const mx[2] = {o.m1x.data(), o.m2x.data()};
+    const double* const my[2] = {o.m1y.data(), o.m2y.data()};
+    const double* const mz[2] = {o.m1z.data(), o.m2z.data()};
     for (int a = 0; a < nlocal; ++a) {
-      Eigen::Vector3d F = Eigen::Vector3d::Zero(), M = Eigen::Vector3d::Zero();
-      // Each slot's load read from the batch's (no per-slot buffer: it was
-      // most of the callback's memory traffic after the state's write-back).
-      const dbm::beam_load_arrays<double>& o = batch_loads_;
-      for (int s = 0; s < slots_; ++s) {
-        const int from = slot_load_[std::size_t(a) * slots_ + s];
-        if (from == empty_slot) continue;
-        if (from == zero_load) {
-          F += Eigen::Vector3d(0.0, 0.0, 0.0);
-          M += Eigen::Vector3d(0.0, 0.0, 0.0);
-          continue;
-        }
+      double F[3] = {0.0, 0.0, 0.0}, M[3] = {0.0, 0.0, 0.0};
+      for (int j = load_begin_[std::size_t(a)]; j < load_begin_[std::size_t(a) + 1]; ++j) {
+        const int from = load_from_[std::size_t(j)];
         const std::size_t k = std::size_t(from >> 1);
-        if ((from & 1) == 0) {
-          F += Eigen::Vector3d(o.fx[k], o.fy[k], o.fz[k]);
-          M += Eigen::Vector3d(o.m1x[k], o.m1y[k], o.m1z[k]);
-        } else {
-          F += Eigen::Vector3d(-o.fx[k], -o.fy[k], -o.fz[k]);
-          M += Eigen::Vector3d(o.m2x[k], o.m2y[k], o.m2z[k]);
-        }
+        const int end = from & 1;
+        const double sign = end ? -1.0 : 1.0;
+        F[0] += sign * o.fx[k], F[1] += sign * o.fy[k], F[2] += sign * o.fz[k];
+        M[0] += mx[end][k], M[1] += my[end][k], M[2] += mz[end][k];
       }
-      if (!(F.allFinite() && M.allFinite())) finite = false;
+      if (!(std::isfinite(F[0]) && std::isfinite(F[1]) && std::isfinite(F[2]) && std::isfinite(M[0]) &&
+            std::isfinite(M[1]) && std::isfinite(M[2])))
+        finite = false;
       for (int d = 0; d < 3; ++d) {
         fext[a][d] = F[d];  // fix external keeps its old values otherwise
         torque[a][d] += M[d];
@@ -582,8 +601,8 @@ private:
     for (std::size_t k = 0; k < queued_.size(); ++k) {
       const queued_beam& b = queued_[k];
       const beam_state<double> st = batch_.state(k);
-      store_slot_state(st, slot[b.atom] + beam_slot_width * b.slot);
-      if (b.partner >= 0) store_slot_state(st, slot[b.partner] + beam_slot_width * b.partner_slot);
+      store_slot_state<Model>(st, slot[b.atom] + beam_slot_width * b.slot);
+      if (b.partner >= 0) store_slot_state<Model>(st, slot[b.partner] + beam_slot_width * b.partner_slot);
     }
     pending_ = false;
   }
@@ -619,6 +638,8 @@ private:
   // element 1 of batch beam k, 2 k + 1 for element 2, or one of these.
   static constexpr int empty_slot = -2, zero_load = -1;
   std::vector<int> slot_load_;
+  // The same without the empty slots, per local atom (built with the batch).
+  std::vector<int> load_begin_, load_from_;
   std::vector<double> tracked_local_;
   std::vector<int> first_rank_;  ///< per element, the rank that created it
 };

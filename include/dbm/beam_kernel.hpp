@@ -207,6 +207,8 @@ template <class T>
 struct beam_state {
   DBM_BEAM_STATE_FIELDS(DBM_DETAIL_DECLARE_FIELD)
   static constexpr std::size_t count = 0 DBM_BEAM_STATE_FIELDS(DBM_DETAIL_COUNT_FIELD);
+  /// Of which the damage state, first in the list.
+  static constexpr std::size_t damage_count = 0 DBM_BEAM_DAMAGE_STATE_FIELDS(DBM_DETAIL_COUNT_FIELD);
   /// Of which the default closure's onset state.
   static constexpr std::size_t onset_count = 0 DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_COUNT_FIELD);
   /// Of which effect::friction's.
@@ -230,6 +232,36 @@ void for_each_field(beam_state<T>& s, F&& f) {
 template <class T, class F>
 void for_each_field(const beam_state<T>& s, F&& f) {
   DBM_BEAM_STATE_FIELDS(DBM_DETAIL_VISIT_FIELD)
+}
+
+/// f(name, value, index in the state's list) for the state fields that Model's
+/// kernel can change, in the list's order: the damage state with
+/// effect::damage, the onset state with the default closure, the slip with
+/// effect::friction; the others keep the value they were given.  A host that
+/// copies the state out of the kernel's arrays (the LAMMPS coupling's slots)
+/// copies only these.
+template <class Model, class T, class F>
+void for_each_written_field(const beam_state<T>& s, F&& f) {
+  using S = beam_state<T>;
+  static_assert(S::damage_count + S::onset_count + S::friction_count == S::count,
+                "a state field outside the three groups: say here when the kernel writes it");
+  std::size_t i = 0;
+#define DBM_DETAIL_VISIT_AT(name) f(#name, s.name, i++);
+  if constexpr (Model::damage) {
+    DBM_BEAM_DAMAGE_STATE_FIELDS(DBM_DETAIL_VISIT_AT)
+  } else {
+    i += beam_state<T>::damage_count;
+  }
+  if constexpr (Model::onset_closure) {
+    DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_VISIT_AT)
+  } else {
+    i += beam_state<T>::onset_count;
+  }
+  if constexpr (Model::friction) {
+    DBM_BEAM_FRICTION_STATE_FIELDS(DBM_DETAIL_VISIT_AT)
+  }
+#undef DBM_DETAIL_VISIT_AT
+  (void)i, (void)f;
 }
 
 #undef DBM_DETAIL_VISIT_FIELD

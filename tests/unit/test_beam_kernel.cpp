@@ -212,7 +212,7 @@ void compare_one_beam_step(const history<T>& h, one_beam_paths& paths) {
   for (const auto& beam : h.beams)
     c.push_back(dbm::kernel_constants(beam)), a.push_back(dbm::kernel_state(beam)), b.push_back(a.back());
   std::vector<dbm::element_state<T>> e = h.start;
-  long mismatches = 0;
+  long mismatches = 0, unlisted_writes = 0;
   for (int step = 0; step < 24; ++step) {
     h.advance(e);
     for (int k = 0; k < n; ++k) {
@@ -255,10 +255,19 @@ void compare_one_beam_step(const history<T>& h, one_beam_paths& paths) {
       dbm::for_each_field(a[k], [&](const char*, const T& v) { sa.at(na++) = v; });
       dbm::for_each_field(b[k], [&](const char*, const T& v) { sb.at(nb++) = v; });
       for (std::size_t i = 0; i < na; ++i) mismatches += !same_bits(sa[i], sb[i]);
+      // The fields for_each_written_field leaves out keep their bits (a host
+      // that copies only the written ones, the LAMMPS coupling, relies on it).
+      std::array<bool, 32> written{};
+      dbm::for_each_written_field<Model>(a[k], [&](const char*, const T&, std::size_t i) { written.at(i) = true; });
+      std::array<T, 32> s0{};
+      std::size_t n0 = 0;
+      dbm::for_each_field(before, [&](const char*, const T& v) { s0.at(n0++) = v; });
+      for (std::size_t i = 0; i < n0; ++i) unlisted_writes += !written[i] && !same_bits(s0[i], sa[i]);
     }
   }
   INFO("model effects " << Model::effects);
   CHECK(mismatches == 0);
+  CHECK(unlisted_writes == 0);
 }
 
 template <class T>
