@@ -27,7 +27,8 @@
 //      arithmetic on the same bits and evolve the same damage;
 //   3. each local atom sums its slots in slot order (independent of ranks and
 //      atom order) into fexternal (overwritten) and torque (added);
-//   4. the beams' new state goes to their slots at every step, or with
+//   4. the beams' new state (the fields the model's kernel writes:
+//      for_each_written_field) goes to their slots at every step, or with
 //      write_state_every(K) only before LAMMPS may next move atoms (the batch
 //      keeps it in between: the same bits).
 // Ghost forces are never sent to their owners: a beam between atoms on two
