@@ -533,9 +533,7 @@ private:
     // of this rank.
     // One row more than the batch: the zero load of the sums below.
     batch_loads_.resize(batch_.size() + 1);
-    for (auto* v : {&batch_loads_.fx, &batch_loads_.fy, &batch_loads_.fz, &batch_loads_.m1x, &batch_loads_.m1y,
-                    &batch_loads_.m1z, &batch_loads_.m2x, &batch_loads_.m2y, &batch_loads_.m2z})
-      v->back() = 0.0;
+    batch_loads_.for_each_array([](std::vector<double>& v) { v.back() = 0.0; });
     update_beams<Model>(batch_, 0, batch_.size(), positions_.data(), orientations_.data(), batch_loads_);
     // A set-up call's state is not committed to the slots (below): the next
     // step starts again from them.  A step's is, at once or (write_state_every)

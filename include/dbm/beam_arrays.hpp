@@ -121,8 +121,13 @@ struct beam_arrays {
 template <class T>
 struct beam_load_arrays {
   std::vector<T> fx, fy, fz, m1x, m1y, m1z, m2x, m2y, m2z;
+  /// f(array) for each of the nine arrays.
+  template <class F>
+  void for_each_array(F&& f) {
+    for (std::vector<T>* v : {&fx, &fy, &fz, &m1x, &m1y, &m1z, &m2x, &m2y, &m2z}) f(*v);
+  }
   void resize(std::size_t n) {
-    for (auto* v : {&fx, &fy, &fz, &m1x, &m1y, &m1z, &m2x, &m2y, &m2z}) v->resize(n);
+    for_each_array([n](std::vector<T>& v) { v.resize(n); });
   }
   std::size_t size() const { return fx.size(); }
   static constexpr std::size_t bytes_per_beam() { return 9 * sizeof(T); }
@@ -337,15 +342,7 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
       const beam_step_result<T> r = beam_step<Model>(c, s, x1, q1, x2, q2);
       // Only what the model writes is stored (a store of an unchanged value
       // still costs its memory traffic).
-      if constexpr (Model::damage) {
-        DBM_BEAM_DAMAGE_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
-      }
-      if constexpr (Model::onset_closure) {
-        DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
-      }
-      if constexpr (Model::friction) {
-        DBM_BEAM_FRICTION_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
-      }
+      DBM_BEAM_WRITTEN_STATE_FIELDS(Model, DBM_DETAIL_STORE_STATE)
       DBM_DETAIL_STORE_LOADS(k, r);
     }
   } else {
@@ -398,6 +395,8 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
                 const std::size_t k = first + i;
                 DBM_DETAIL_LOAD_BEAM_STATE;
                 const load_factors<T> g = detail::undamaged_open_stage<Model>(s, blk.load(i));
+                // An undamaged beam far from its limits keeps its damage state
+                // (no friction model is skipped: skippable_damage_stage): the onset alone changes.
                 if constexpr (Model::onset_closure) {
                   DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
                 }
@@ -434,15 +433,9 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
             r.mixed = blk.load_mixed(i);
             // (The closure in a loop of its own measured no faster: docs/performance.md.)
             const load_factors<T> g = detail::law_stage<Model>(c, s, blk.load(i), r);
-            DBM_BEAM_DAMAGE_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
-            if constexpr (Model::onset_closure) {
-              DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
-            }
+            DBM_BEAM_WRITTEN_STATE_FIELDS(Model, DBM_DETAIL_STORE_STATE)
             blk.s_N[i] = g.s_N, blk.s_t[i] = g.s_t, blk.N_add[i] = g.N_add, blk.w_c[i] = g.w_c;
-            if constexpr (Model::friction) {
-              DBM_BEAM_FRICTION_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
-              blk.F_t_y[i] = g.F_t_y, blk.F_t_z[i] = g.F_t_z;
-            }
+            if constexpr (Model::friction) blk.F_t_y[i] = g.F_t_y, blk.F_t_z[i] = g.F_t_z;
           }
         }
       }

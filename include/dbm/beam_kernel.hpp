@@ -190,6 +190,15 @@ void set_friction_coefficient(damaging_beam<T>& b, double mu) {
 #define DBM_BEAM_FRICTION_STATE_FIELDS(X) X(slip_y) X(slip_z) X(dissipated_friction)
 #define DBM_BEAM_STATE_FIELDS(X) \
   DBM_BEAM_DAMAGE_STATE_FIELDS(X) DBM_BEAM_ONSET_STATE_FIELDS(X) DBM_BEAM_FRICTION_STATE_FIELDS(X)
+// X(name) for the state fields that Model's kernel can change: the damage
+// state with effect::damage, the onset state with the default closure, the
+// slip with effect::friction (the others keep the value they were given).  The
+// one statement of which groups a model writes: for_each_written_field below
+// and the loops' stores (beam_arrays.hpp) expand it.
+#define DBM_BEAM_WRITTEN_STATE_FIELDS(Model, X)                           \
+  if constexpr (Model::damage) { DBM_BEAM_DAMAGE_STATE_FIELDS(X) }        \
+  if constexpr (Model::onset_closure) { DBM_BEAM_ONSET_STATE_FIELDS(X) }  \
+  if constexpr (Model::friction) { DBM_BEAM_FRICTION_STATE_FIELDS(X) }
 
 #define DBM_DETAIL_DECLARE_FIELD(name) T name;
 #define DBM_DETAIL_COUNT_FIELD(name) +1
@@ -215,6 +224,15 @@ struct beam_state {
   static constexpr std::size_t friction_count = 0 DBM_BEAM_FRICTION_STATE_FIELDS(DBM_DETAIL_COUNT_FIELD);
 };
 
+namespace detail {
+/// A state field's place in the field list (state_index::one_minus_D = 0, ...).
+struct state_index {
+#define DBM_DETAIL_ENUM_FIELD(name) name,
+  enum : std::size_t { DBM_BEAM_STATE_FIELDS(DBM_DETAIL_ENUM_FIELD) };
+#undef DBM_DETAIL_ENUM_FIELD
+};
+}  // namespace detail
+
 /// f(name, field) for every field of a beam_constants or beam_state, in the
 /// list's order (const or not).
 template <class T, class F>
@@ -235,33 +253,19 @@ void for_each_field(const beam_state<T>& s, F&& f) {
 }
 
 /// f(name, value, index in the state's list) for the state fields that Model's
-/// kernel can change, in the list's order: the damage state with
-/// effect::damage, the onset state with the default closure, the slip with
-/// effect::friction; the others keep the value they were given.  A host that
-/// copies the state out of the kernel's arrays (the LAMMPS coupling's slots)
-/// copies only these.
+/// kernel can change (DBM_BEAM_WRITTEN_STATE_FIELDS), in the list's order.  A
+/// host that copies the state out of the kernel's arrays (the LAMMPS
+/// coupling's slots) copies only these.
 template <class Model, class T, class F>
 void for_each_written_field(const beam_state<T>& s, F&& f) {
   using S = beam_state<T>;
   static_assert(S::damage_count + S::onset_count + S::friction_count == S::count,
-                "a state field outside the three groups: say here when the kernel writes it");
-  std::size_t i = 0;
-#define DBM_DETAIL_VISIT_AT(name) f(#name, s.name, i++);
-  if constexpr (Model::damage) {
-    DBM_BEAM_DAMAGE_STATE_FIELDS(DBM_DETAIL_VISIT_AT)
-  } else {
-    i += beam_state<T>::damage_count;
-  }
-  if constexpr (Model::onset_closure) {
-    DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_VISIT_AT)
-  } else {
-    i += beam_state<T>::onset_count;
-  }
-  if constexpr (Model::friction) {
-    DBM_BEAM_FRICTION_STATE_FIELDS(DBM_DETAIL_VISIT_AT)
-  }
+                "a state field outside the three groups: say in DBM_BEAM_WRITTEN_STATE_FIELDS when the "
+                "kernel writes it");
+#define DBM_DETAIL_VISIT_AT(name) f(#name, s.name, std::size_t(detail::state_index::name));
+  DBM_BEAM_WRITTEN_STATE_FIELDS(Model, DBM_DETAIL_VISIT_AT)
 #undef DBM_DETAIL_VISIT_AT
-  (void)i, (void)f;
+  (void)s, (void)f;
 }
 
 #undef DBM_DETAIL_VISIT_FIELD
