@@ -61,7 +61,8 @@ def run_one(exe, n, seed, threads, out, extra, every, resume):
             print(f"== n{n}_s{seed}: finished earlier, kept", flush=True)
             return json.loads(done.read_text()), record
     record = json.loads(attempts.read_text()) if resume and attempts.exists() else {"attempts": []}
-    record.setdefault("load_before", benchlib.load_average())
+    if not record["attempts"]:
+        record["load_before"] = benchlib.load_average()
     cmd = [str(exe), "--elements", str(n), "--seed", str(seed), "--speed", "0.0016", "--threads", str(threads),
            "--checkpoint-every", str(every), "--out", str(d)] + extra
     ckpt = d / "checkpoint.bin"
@@ -185,8 +186,8 @@ def main():
     logical, physical, usable = benchlib.core_count()
     machine = {"cpu": benchlib.cpu_model(), "vector_width": benchlib.vector_width(),
                "cores": f"{logical} logical CPUs ({usable} usable)", "compiler": benchlib.compiler(cache),
-               "flags": benchlib.compile_flags(a.build, "cylinder_tension", cache, subdir="examples"),
-               "date": benchlib.utc_now(), "load_before": benchlib.load_average()}
+               "flags": benchlib.compile_flags(a.build, "cylinder_tension", cache, subdir="examples")}
+    # When, and on what load: per part (run_part's "started", "load_before"), not per invocation.
     parts = parse_parts(a.parts)
     done = []
     for n, k in parts:
