@@ -266,35 +266,11 @@ struct skip_count {
   std::size_t skipped = 0, runs = 0;
 };
 
-/// update_beams' body; Packed: the layout of the packed overload as constants
-/// (3 and 4 scalars per element, x, y, z, w), which the gathers then fold in:
-/// runtime strides cost the AVX2 loop about 10% (docs/performance.md).
-template <class Model, class Loop, bool Packed, class T, class P>
-void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, const element_arrays<P>& e,
-                       beam_load_arrays<T>& out, skip_count* count = nullptr) {
-  DBM_ASSERT(end <= b.size() && begin <= end && out.size() >= b.size());
-  static_assert(sizeof(P) >= sizeof(T), "update_beams: element states narrower than the beams' scalar");
-  // Every array through a restrict pointer of its own: no store can alias a
-  // load, which the vectoriser must know.
-#define DBM_DETAIL_POINTER(name) T* __restrict p_##name = b.name.data();
-  DBM_BEAM_CONSTANT_FIELDS(DBM_DETAIL_POINTER)
-  DBM_BEAM_STATE_FIELDS(DBM_DETAIL_POINTER)
-#undef DBM_DETAIL_POINTER
-  const P* __restrict position = e.position;
-  const P* __restrict orientation = e.orientation;
-  const int ps = Packed ? 3 : e.position_stride, os = Packed ? 4 : e.orientation_stride;
-  const bool xyzw = Packed || e.order == quaternion_order::xyzw;
-  const int qx = xyzw ? 0 : 1, qw = xyzw ? 3 : 0;
-  const int* __restrict bi = b.i.data();
-  const int* __restrict bj = b.j.data();
-  T *__restrict fx = out.fx.data(), *__restrict fy = out.fy.data(), *__restrict fz = out.fz.data();
-  T *__restrict m1x = out.m1x.data(), *__restrict m1y = out.m1y.data(), *__restrict m1z = out.m1z.data();
-  T *__restrict m2x = out.m2x.data(), *__restrict m2y = out.m2y.data(), *__restrict m2z = out.m2z.data();
-  // The loops below have no branch and vectorise; the element states are read
-  // by index (gathers where the instruction set has them: faster than copying
-  // them into contiguous lanes first, docs/performance.md).  Iterations are
-  // independent (each writes only its beam's entries); the compilers cannot
-  // prove it through the many arrays, hence the pragma.
+// The loops below have no branch and vectorise; the element states are read
+// by index (gathers where the instruction set has them: faster than copying
+// them into contiguous lanes first, docs/performance.md).  Iterations are
+// independent (each writes only its beam's entries); the compilers cannot
+// prove it through the many arrays, hence the pragma.
 #if defined(__clang__)
 #define DBM_DETAIL_INDEPENDENT _Pragma("clang loop vectorize(assume_safety)")
 #elif defined(__GNUC__)
@@ -312,9 +288,9 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
 #define DBM_DETAIL_LOAD_BEAM_STATE \
   beam_state<T> s;                 \
   DBM_BEAM_STATE_FIELDS(DBM_DETAIL_LOAD_STATE)
-  // The element states gathered by int index (base + 32-bit index: what a
-  // gather instruction takes; pointer arithmetic on the index would not be one).
-  // With wider element states (P) the chord is formed in P: x1 = 0, x2 = x2 - x1.
+// The element states gathered by int index (base + 32-bit index: what a
+// gather instruction takes; pointer arithmetic on the index would not be one).
+// With wider element states (P) the chord is formed in P: x1 = 0, x2 = x2 - x1.
 #define DBM_DETAIL_GATHER_ELEMENTS(k)                                                                  \
   const int p1 = ps * bi[k], p2 = ps * bj[k], o1 = os * bi[k] + qx, o2 = os * bj[k] + qx;              \
   const int w1 = os * bi[k] + qw, w2 = os * bj[k] + qw;                                                \
@@ -333,126 +309,192 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
   m1x[k] = r.moment_1[0], m1y[k] = r.moment_1[1], m1z[k] = r.moment_1[2];       \
   m2x[k] = r.moment_2[0], m2y[k] = r.moment_2[1], m2z[k] = r.moment_2[2]
 
-  if constexpr (std::is_same_v<Loop, fused_loop>) {
+// The restrict pointers of b's constants and state, and of the element states
+// (what the macros above read).  Every array through a pointer of its own: no
+// store can alias a load, which the vectoriser must know.
+#define DBM_DETAIL_POINTER(name) T* __restrict p_##name = b.name.data();
+#define DBM_DETAIL_CONSTANT_POINTERS DBM_BEAM_CONSTANT_FIELDS(DBM_DETAIL_POINTER)
+#define DBM_DETAIL_STATE_POINTERS DBM_BEAM_STATE_FIELDS(DBM_DETAIL_POINTER)
+#define DBM_DETAIL_ELEMENT_POINTERS                                                         \
+  const P* __restrict position = e.position;                                                \
+  const P* __restrict orientation = e.orientation;                                          \
+  const int ps = Packed ? 3 : e.position_stride, os = Packed ? 4 : e.orientation_stride;    \
+  const bool xyzw = Packed || e.order == quaternion_order::xyzw;                            \
+  const int qx = xyzw ? 0 : 1, qw = xyzw ? 3 : 0;                                           \
+  const int* __restrict bi = b.i.data();                                                    \
+  const int* __restrict bj = b.j.data()
+
+/// staged_loop's first loop, the frame half of stage 1 (kinematics_frame) over
+/// beams [first, first + n), into blk.  A function of its own, not scheduled
+/// (DBM_SCHEDULED_LOOP): its body holds eight beams' chains on AVX2 (the int
+/// indices set the width), and scheduled it spills more than it gains.
+template <bool Packed, class T, class P, std::size_t B>
+DBM_UNSCHEDULED_LOOP void frame_loop(beam_arrays<T>& b, std::size_t first, std::size_t n, const element_arrays<P>& e,
+                                     kinematics_block<T, B>& blk) {
+  DBM_DETAIL_CONSTANT_POINTERS
+  DBM_DETAIL_ELEMENT_POINTERS;
+  DBM_DETAIL_INDEPENDENT
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = first + i;
+    DBM_DETAIL_LOAD_CONSTANTS(k);
+    DBM_DETAIL_GATHER_ELEMENTS(k);
+    beam_kinematics<T> kin;
+    T a1[3], a2[3];
+    detail::kinematics_frame_of(c, x1, q1, x2, q2, kin, a1, a2);
+    blk.store_frame(i, kin, a1, a2);
+  }
+}
+
+// The restrict pointers of the output loads (what DBM_DETAIL_STORE_LOADS writes).
+#define DBM_DETAIL_LOAD_POINTERS                                                                          \
+  T *__restrict fx = out.fx.data(), *__restrict fy = out.fy.data(), *__restrict fz = out.fz.data();       \
+  T *__restrict m1x = out.m1x.data(), *__restrict m1y = out.m1y.data(), *__restrict m1z = out.m1z.data(); \
+  T *__restrict m2x = out.m2x.data(), *__restrict m2y = out.m2y.data(), *__restrict m2z = out.m2z.data()
+
+/// fused_loop: beams [begin, end), beam_step per beam.  Not scheduled
+/// (DBM_SCHEDULED_LOOP): on AVX-512, its default, scheduling made it 3% slower.
+template <class Model, bool Packed, class T, class P>
+DBM_UNSCHEDULED_LOOP void fused_loop_over(beam_arrays<T>& b, std::size_t begin, std::size_t end,
+                                          const element_arrays<P>& e, beam_load_arrays<T>& out) {
+  DBM_DETAIL_CONSTANT_POINTERS
+  DBM_DETAIL_STATE_POINTERS
+  DBM_DETAIL_ELEMENT_POINTERS;
+  DBM_DETAIL_LOAD_POINTERS;
+  DBM_DETAIL_INDEPENDENT
+  for (std::size_t k = begin; k < end; ++k) {
+    DBM_DETAIL_LOAD_CONSTANTS(k);
+    DBM_DETAIL_LOAD_BEAM_STATE;
+    DBM_DETAIL_GATHER_ELEMENTS(k);
+    const beam_step_result<T> r = beam_step<Model>(c, s, x1, q1, x2, q2);
+    // Only what the model writes is stored (a store of an unchanged value
+    // still costs its memory traffic).
+    DBM_BEAM_WRITTEN_STATE_FIELDS(Model, DBM_DETAIL_STORE_STATE)
+    DBM_DETAIL_STORE_LOADS(k, r);
+  }
+}
+
+/// staged_loop<B, W>: beams [begin, end), beam_step's stages one loop each over
+/// a block of B beams.  Scheduled (DBM_SCHEDULED_LOOP) but for the frame loop.
+template <class Model, class Loop, bool Packed, class T, class P>
+DBM_SCHEDULED_LOOP void staged_loop_over(beam_arrays<T>& b, std::size_t begin, std::size_t end,
+                                         const element_arrays<P>& e, beam_load_arrays<T>& out, skip_count* count) {
+  DBM_DETAIL_CONSTANT_POINTERS
+  DBM_DETAIL_STATE_POINTERS
+  DBM_DETAIL_LOAD_POINTERS;  // (the element states: frame_loop)
+  // beam_step's stages, one loop each over a block.
+  constexpr std::size_t B = Loop::block;
+  detail::kinematics_block<T, B> blk;
+  for (std::size_t first = begin; first < end; first += B) {
+    const std::size_t n = end - first < B ? end - first : B;
+    // Stage 1 in its two halves (kinematics_frame, kinematics_tilts), a loop each.
+    frame_loop<Packed>(b, first, n, e, blk);
     DBM_DETAIL_INDEPENDENT
-    for (std::size_t k = begin; k < end; ++k) {
-      DBM_DETAIL_LOAD_CONSTANTS(k);
-      DBM_DETAIL_LOAD_BEAM_STATE;
-      DBM_DETAIL_GATHER_ELEMENTS(k);
-      const beam_step_result<T> r = beam_step<Model>(c, s, x1, q1, x2, q2);
-      // Only what the model writes is stored (a store of an unchanged value
-      // still costs its memory traffic).
-      DBM_BEAM_WRITTEN_STATE_FIELDS(Model, DBM_DETAIL_STORE_STATE)
-      DBM_DETAIL_STORE_LOADS(k, r);
+    for (std::size_t i = 0; i < n; ++i) {
+      beam_kinematics<T> kin;
+      T a1[3], a2[3];
+      blk.load_frame(i, kin, a1, a2);
+      detail::kinematics_tilts(a1, a2, kin);
+      blk.store_tilts(i, kin);
     }
-  } else {
-    // beam_step's stages, one loop each over a block.
-    constexpr std::size_t B = Loop::block;
-    detail::kinematics_block<T, B> blk;
-    for (std::size_t first = begin; first < end; first += B) {
-      const std::size_t n = end - first < B ? end - first : B;
-      // Stage 1 in its two halves (kinematics_frame, kinematics_tilts), a loop each.
-      DBM_DETAIL_INDEPENDENT
-      for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t k = first + i;
-        DBM_DETAIL_LOAD_CONSTANTS(k);
-        DBM_DETAIL_GATHER_ELEMENTS(k);
-        beam_kinematics<T> kin;
-        T a1[3], a2[3];
-        detail::kinematics_frame_of(c, x1, q1, x2, q2, kin, a1, a2);
-        blk.store_frame(i, kin, a1, a2);
-      }
-      DBM_DETAIL_INDEPENDENT
-      for (std::size_t i = 0; i < n; ++i) {
-        beam_kinematics<T> kin;
-        T a1[3], a2[3];
-        blk.load_frame(i, kin, a1, a2);
-        detail::kinematics_tilts(a1, a2, kin);
-        blk.store_tilts(i, kin);
-      }
-      if constexpr (Model::damage) {
-        // Runs of W beams (the whole block when the loop or the model does not skip).
-        constexpr std::size_t W = detail::skippable_damage_stage<Model> ? Loop::skip : 0;
-        for (std::size_t r0 = 0; r0 < n; r0 += W > 0 ? W : n) {
-          const std::size_t r1 = W > 0 && r0 + W < n ? r0 + W : n;
-          bool skip = false;
-          if constexpr (W > 0) {
-            int far = 0;
-            DBM_DETAIL_INDEPENDENT
-            for (std::size_t i = r0; i < r1; ++i) {
-              const std::size_t k = first + i;
-              DBM_DETAIL_LOAD_CONSTANTS(k);
-              DBM_DETAIL_LOAD_BEAM_STATE;
-              far += int(detail::far_below_elastic_limit<Model>(c, s, blk.load(i)));
-            }
-            skip = far == int(r1 - r0);
-            if (count) count->skipped += skip, ++count->runs;
-          }
-          if (skip) {
-            if constexpr (W > 0) {
-              DBM_DETAIL_INDEPENDENT
-              for (std::size_t i = r0; i < r1; ++i) {
-                const std::size_t k = first + i;
-                DBM_DETAIL_LOAD_BEAM_STATE;
-                const load_factors<T> g = detail::undamaged_open_stage<Model>(s, blk.load(i));
-                // An undamaged beam far from its limits keeps its damage state
-                // (no friction model is skipped: skippable_damage_stage): the onset alone changes.
-                if constexpr (Model::onset_closure) {
-                  DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
-                }
-                blk.s_N[i] = g.s_N, blk.s_t[i] = g.s_t, blk.N_add[i] = g.N_add, blk.w_c[i] = g.w_c;
-              }
-            }
-            continue;
-          }
-          // damage_stage in its three parts (openings_stage, mixed_stage,
-          // law_stage), a loop each.
-          DBM_DETAIL_INDEPENDENT
-          for (std::size_t i = r0; i < r1; ++i) {
-            const std::size_t k = first + i;
-            DBM_DETAIL_LOAD_CONSTANTS(k);
-            beam_step_result<T> r;
-            detail::openings_stage<Model>(c, blk.load(i), r);
-            blk.store_openings(i, r.openings);
-          }
-          DBM_DETAIL_INDEPENDENT
-          for (std::size_t i = r0; i < r1; ++i) {
-            const std::size_t k = first + i;
-            DBM_DETAIL_LOAD_CONSTANTS(k);
-            beam_step_result<T> r;
-            r.openings = blk.load_openings(i);
-            detail::mixed_stage<Model>(c, r);
-            blk.store_mixed(i, r.mixed);
-          }
+    if constexpr (Model::damage) {
+      // Runs of W beams (the whole block when the loop or the model does not skip).
+      constexpr std::size_t W = detail::skippable_damage_stage<Model> ? Loop::skip : 0;
+      for (std::size_t r0 = 0; r0 < n; r0 += W > 0 ? W : n) {
+        const std::size_t r1 = W > 0 && r0 + W < n ? r0 + W : n;
+        bool skip = false;
+        if constexpr (W > 0) {
+          int far = 0;
           DBM_DETAIL_INDEPENDENT
           for (std::size_t i = r0; i < r1; ++i) {
             const std::size_t k = first + i;
             DBM_DETAIL_LOAD_CONSTANTS(k);
             DBM_DETAIL_LOAD_BEAM_STATE;
-            beam_step_result<T> r;
-            r.mixed = blk.load_mixed(i);
-            // (The closure in a loop of its own measured no faster: docs/performance.md.)
-            const load_factors<T> g = detail::law_stage<Model>(c, s, blk.load(i), r);
-            DBM_BEAM_WRITTEN_STATE_FIELDS(Model, DBM_DETAIL_STORE_STATE)
-            blk.s_N[i] = g.s_N, blk.s_t[i] = g.s_t, blk.N_add[i] = g.N_add, blk.w_c[i] = g.w_c;
-            if constexpr (Model::friction) blk.F_t_y[i] = g.F_t_y, blk.F_t_z[i] = g.F_t_z;
+            far += int(detail::far_below_elastic_limit<Model>(c, s, blk.load(i)));
           }
+          skip = far == int(r1 - r0);
+          if (count) count->skipped += skip, ++count->runs;
+        }
+        if (skip) {
+          if constexpr (W > 0) {
+            DBM_DETAIL_INDEPENDENT
+            for (std::size_t i = r0; i < r1; ++i) {
+              const std::size_t k = first + i;
+              DBM_DETAIL_LOAD_BEAM_STATE;
+              const load_factors<T> g = detail::undamaged_open_stage<Model>(s, blk.load(i));
+              // An undamaged beam far from its limits keeps its damage state
+              // (no friction model is skipped: skippable_damage_stage): the onset alone changes.
+              if constexpr (Model::onset_closure) {
+                DBM_BEAM_ONSET_STATE_FIELDS(DBM_DETAIL_STORE_STATE)
+              }
+              blk.s_N[i] = g.s_N, blk.s_t[i] = g.s_t, blk.N_add[i] = g.N_add, blk.w_c[i] = g.w_c;
+            }
+          }
+          continue;
+        }
+        // damage_stage in its three parts (openings_stage, mixed_stage,
+        // law_stage), a loop each.
+        DBM_DETAIL_INDEPENDENT
+        for (std::size_t i = r0; i < r1; ++i) {
+          const std::size_t k = first + i;
+          DBM_DETAIL_LOAD_CONSTANTS(k);
+          beam_step_result<T> r;
+          detail::openings_stage<Model>(c, blk.load(i), r);
+          blk.store_openings(i, r.openings);
+        }
+        DBM_DETAIL_INDEPENDENT
+        for (std::size_t i = r0; i < r1; ++i) {
+          const std::size_t k = first + i;
+          DBM_DETAIL_LOAD_CONSTANTS(k);
+          beam_step_result<T> r;
+          r.openings = blk.load_openings(i);
+          detail::mixed_stage<Model>(c, r);
+          blk.store_mixed(i, r.mixed);
+        }
+        DBM_DETAIL_INDEPENDENT
+        for (std::size_t i = r0; i < r1; ++i) {
+          const std::size_t k = first + i;
+          DBM_DETAIL_LOAD_CONSTANTS(k);
+          DBM_DETAIL_LOAD_BEAM_STATE;
+          beam_step_result<T> r;
+          r.mixed = blk.load_mixed(i);
+          // (The closure in a loop of its own measured no faster: docs/performance.md.)
+          const load_factors<T> g = detail::law_stage<Model>(c, s, blk.load(i), r);
+          DBM_BEAM_WRITTEN_STATE_FIELDS(Model, DBM_DETAIL_STORE_STATE)
+          blk.s_N[i] = g.s_N, blk.s_t[i] = g.s_t, blk.N_add[i] = g.N_add, blk.w_c[i] = g.w_c;
+          if constexpr (Model::friction) blk.F_t_y[i] = g.F_t_y, blk.F_t_z[i] = g.F_t_z;
         }
       }
-      DBM_DETAIL_INDEPENDENT
-      for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t k = first + i;
-        DBM_DETAIL_LOAD_CONSTANTS(k);
-        load_factors<T> g;
-        if constexpr (Model::damage) g = load_factors<T>{blk.s_N[i], blk.s_t[i], blk.N_add[i], blk.w_c[i]};
-        if constexpr (Model::friction) g.F_t_y = blk.F_t_y[i], g.F_t_z = blk.F_t_z[i];
-        DBM_DETAIL_LOAD_BEAM_STATE;  // the onset state, read by the default closure only
-        beam_step_result<T> r;
-        detail::loads_stage<Model>(c, s, blk.load(i), g, r.force_1, r.moment_1, r.moment_2);
-        DBM_DETAIL_STORE_LOADS(k, r);
-      }
+    }
+    DBM_DETAIL_INDEPENDENT
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t k = first + i;
+      DBM_DETAIL_LOAD_CONSTANTS(k);
+      load_factors<T> g;
+      if constexpr (Model::damage) g = load_factors<T>{blk.s_N[i], blk.s_t[i], blk.N_add[i], blk.w_c[i]};
+      if constexpr (Model::friction) g.F_t_y = blk.F_t_y[i], g.F_t_z = blk.F_t_z[i];
+      DBM_DETAIL_LOAD_BEAM_STATE;  // the onset state, read by the default closure only
+      beam_step_result<T> r;
+      detail::loads_stage<Model>(c, s, blk.load(i), g, r.force_1, r.moment_1, r.moment_2);
+      DBM_DETAIL_STORE_LOADS(k, r);
     }
   }
+}
+
+/// update_beams' body; Packed: the layout of the packed overload as constants
+/// (3 and 4 scalars per element, x, y, z, w), which the gathers then fold in:
+/// runtime strides cost the AVX2 loop about 10% (docs/performance.md).
+template <class Model, class Loop, bool Packed, class T, class P>
+void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, const element_arrays<P>& e,
+                       beam_load_arrays<T>& out, skip_count* count = nullptr) {
+  DBM_ASSERT(end <= b.size() && begin <= end && out.size() >= b.size());
+  static_assert(sizeof(P) >= sizeof(T), "update_beams: element states narrower than the beams' scalar");
+  if constexpr (std::is_same_v<Loop, fused_loop>) {
+    (void)count;
+    fused_loop_over<Model, Packed>(b, begin, end, e, out);
+  } else {
+    staged_loop_over<Model, Loop, Packed>(b, begin, end, e, out, count);
+  }
+}
 #undef DBM_DETAIL_STORE_LOADS
 #undef DBM_DETAIL_GATHER_ELEMENTS
 #undef DBM_DETAIL_LOAD_BEAM_STATE
@@ -460,8 +502,12 @@ void update_beams_over(beam_arrays<T>& b, std::size_t begin, std::size_t end, co
 #undef DBM_DETAIL_LOAD_STATE
 #undef DBM_DETAIL_LOAD_CONSTANT
 #undef DBM_DETAIL_LOAD_CONSTANTS
+#undef DBM_DETAIL_LOAD_POINTERS
+#undef DBM_DETAIL_ELEMENT_POINTERS
+#undef DBM_DETAIL_STATE_POINTERS
+#undef DBM_DETAIL_CONSTANT_POINTERS
+#undef DBM_DETAIL_POINTER
 #undef DBM_DETAIL_INDEPENDENT
-}
 }  // namespace detail
 
 /// The per-beam update of paper 2.5 (beam_step) for beams [begin, end) of b:

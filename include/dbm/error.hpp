@@ -45,6 +45,27 @@
 #define DBM_UNROLL
 #endif
 
+/// On the staged beam loop (beam_arrays.hpp): GCC's scheduling of the
+/// instructions before register allocation, which x86 builds leave off.  Each
+/// beam is one long dependent chain; scheduled, the chains of a loop body's
+/// beams and ends are interleaved instead of following one another in source
+/// order, which the processor's window overlaps little over bodies of hundreds
+/// of instructions.  It moves instructions, not operations
+/// (docs/performance.md, "Scheduling the beam loop").  A build may define it
+/// empty.  DBM_UNSCHEDULED_LOOP: a loop kept out of a scheduled function (not
+/// inlined into it), where scheduling spilled more than it gained.
+#ifndef DBM_SCHEDULED_LOOP
+#if defined(__GNUC__) && !defined(__clang__) && (defined(__x86_64__) || defined(__i386__))
+#define DBM_SCHEDULED_LOOP __attribute__((optimize("schedule-insns", "sched-pressure")))
+#define DBM_UNSCHEDULED_LOOP __attribute__((noinline))
+#else
+#define DBM_SCHEDULED_LOOP
+#endif
+#endif
+#ifndef DBM_UNSCHEDULED_LOOP
+#define DBM_UNSCHEDULED_LOOP
+#endif
+
 namespace dbm {
 
 /// Thrown for a parameter outside its admissible range (NaN included).
