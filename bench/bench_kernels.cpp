@@ -219,6 +219,75 @@ void BM_update_beams(benchmark::State& state) {
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// update_beam's cheapest path, one beam at a time: every beam undamaged and far
+// below its elastic limit (one_beam_step's first branch: no law, no openings
+// once the caller reads only the loads), kept as the kernel's structs
+// (kernel_constants, formed once), elements in an array and the loads added to
+// per-element force and torque arrays as a host's loop does.  The floor of
+// what one beam costs through update_beam; also the program to count its
+// instructions (docs/performance.md, "update_beam: the floor of one beam").
+template <class T>
+struct kernel_beam {
+  dbm::beam_constants<T> c;
+  dbm::beam_state<T> s;
+};
+// One pass, in a function of its own so that a profiler can count it
+// (callgrind: its inclusive instructions over its calls and the batch).
+template <class T>
+[[gnu::noinline]] void far_pass(std::vector<kernel_beam<T>>& beams, const std::vector<dbm::element_state<T>>& e,
+                                std::vector<Eigen::Matrix<T, 3, 1>>& force, std::vector<Eigen::Matrix<T, 3, 1>>& torque) {
+  for (std::size_t i = 0; i < beams.size(); ++i) {
+    const auto l = dbm::update_beam<dbm::model<>>(beams[i].c, beams[i].s, e[2 * i], e[2 * i + 1]).loads;
+    force[2 * i] += l.force_1, torque[2 * i] += l.moment_1;
+    force[2 * i + 1] += l.force_2, torque[2 * i + 1] += l.moment_2;
+  }
+}
+template <class T>
+void BM_update_beam_far(benchmark::State& state) {
+  using V = Eigen::Matrix<T, 3, 1>;
+  using Q = Eigen::Quaternion<T>;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const auto params = dbm::make_damage_parameters(T(50), T(8e-5), T(8));
+  std::vector<dbm::element_state<T>> e(2 * batch);
+  std::vector<kernel_beam<T>> beams;
+  for (int i = 0; i < batch; ++i) {
+    const V axis = V(T(u(rng)), T(u(rng)), T(u(rng))).normalized();
+    e[2 * i] = {V(T(u(rng)), T(u(rng)), T(u(rng))) * T(0.03), Q(Eigen::AngleAxis<T>(T(3 * u(rng)), axis))};
+    e[2 * i + 1] = {e[2 * i].position + T(3.6e-3) * axis,
+                    Q(Eigen::AngleAxis<T>(T(3 * u(rng)), axis.unitOrthogonal()))};
+    const auto b = dbm::make_damaging_beam(2 * i, 2 * i + 1, e[2 * i], e[2 * i + 1], T(189.5e9), T(0.3),
+                                           T(1.08e-3), T(9.5e-6), params);
+    beams.push_back({dbm::kernel_constants(b), dbm::kernel_state(b)});
+    // A tenth of the elastic limit in elongation, small bending and twist.
+    const T de = b.modes.delta_e_I;
+    e[2 * i + 1].position += axis * (de * T(0.1 * u(rng)));
+    e[2 * i + 1].orientation = Q(Eigen::AngleAxis<T>(T(1e-6 * u(rng)), axis)) *
+                               Q(Eigen::AngleAxis<T>(T(1e-5 * u(rng)), axis.unitOrthogonal())) *
+                               e[2 * i + 1].orientation;
+  }
+  long far = 0;
+  for (std::size_t i = 0; i < beams.size(); ++i) {
+    const auto& b = beams[i];
+    const auto& e1 = e[2 * i];
+    const auto& e2 = e[2 * i + 1];
+    const auto k = dbm::detail::kinematics_of(b.c, e1.position.data(), e1.orientation.coeffs().data(),
+                                              e2.position.data(), e2.orientation.coeffs().data());
+    far += dbm::detail::far_below_elastic_limit<dbm::model<>>(b.c, b.s, k, dbm::detail::one_beam_margin<T>());
+  }
+  std::vector<V> force(e.size(), V::Zero()), torque(e.size(), V::Zero());
+  for (auto _ : state) {
+    far_pass(beams, e, force, torque);
+    benchmark::DoNotOptimize(force.data());
+    benchmark::DoNotOptimize(torque.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["far_below_share"] = double(far) / batch;
+  state.counters["ns_per_beam"] = benchmark::Counter(
+      double(batch) * double(state.iterations()) * 1e-9,
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 namespace fx = dbm::effect;
 template <unsigned E, class R = dbm::curvilinear::default_rule>
 using M = dbm::model<E, R>;
@@ -259,6 +328,8 @@ DBM_BENCH_ALL_RULES(double)
 
 BENCHMARK_TEMPLATE(BM_pseudo_modes, float);
 BENCHMARK_TEMPLATE(BM_pseudo_modes, double);
+BENCHMARK_TEMPLATE(BM_update_beam_far, float);
+BENCHMARK_TEMPLATE(BM_update_beam_far, double);
 BENCHMARK_TEMPLATE(BM_mixed_mode, float);
 BENCHMARK_TEMPLATE(BM_mixed_mode, double);
 BENCHMARK_TEMPLATE(BM_update_damage, float);
