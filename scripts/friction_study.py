@@ -6,7 +6,8 @@ residual strain at zero stress, the loop), compression with free and clamped
 ends (peaks, compression / tension), tension at the paper's speed, and the
 double-notch plate (its closed crack in stage b).  Runs what is missing (a
 case whose summary.json exists is kept), then writes docs/friction.md and
-docs/img/friction_*.png.
+docs/img/friction_*.png (keeping the block scripts/friction_speed_study.py
+generates there).
 
 usage: scripts/friction_study.py [--build DIR] [--out DIR] [--only PREFIX]
                                  [--threads N] [--report-only]
@@ -230,7 +231,7 @@ def findings(out_dir):
     if rows:
         L += [f"* **Fig. 13, mu {MU:g} against 0**: " + "; ".join(rows) + ". The residual strain at zero "
               "stress is there without friction (the damaged lattice's own, and the oscillation of the "
-              "unloading at 0.05 m/s), and friction moves it by a few percent at most, saturating from mu "
+              "unloading at 0.05 m/s: at slower speeds most of it is gone, section 4), and friction moves it by a few percent at most, saturating from mu "
               "0.5 on (table 1). Why: friction acts on closed faces only, and at zero stress after a "
               "tension-unloading the crack's faces are still open (the residual strain is their opening), "
               "so nothing locks them there; the faces it does hold are those the unloading closes below "
@@ -290,8 +291,17 @@ def main():
     if not a.report_only:
         study.run(a.build, a.out, a.only, a.threads, cases())
     lines = report(a.out) + findings(a.out)
-    with open(os.path.join(root, "docs", "friction.md"), "w") as out:
-        out.write("\n".join(lines) + "\n")
+    doc = os.path.join(root, "docs", "friction.md")
+    text = "\n".join(lines) + "\n"
+    # The block scripts/friction_speed_study.py generates is kept, before the findings.
+    old = open(doc).read() if os.path.exists(doc) else ""
+    begin, end = "<!-- BEGIN friction-speed", "<!-- END friction-speed -->"
+    if begin in old and end in old and "\n## What the runs show" in text:
+        kept = begin + old.split(begin, 1)[1].split(end, 1)[0] + end
+        head, rest = text.split("\n## What the runs show", 1)
+        text = head + "\n" + kept + "\n\n## What the runs show" + rest
+    with open(doc, "w") as out:
+        out.write(text)
     print("wrote docs/friction.md")
 
 
