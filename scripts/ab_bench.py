@@ -10,11 +10,17 @@ usage: scripts/ab_bench.py BASE_EXE NEW_EXE --filter REGEX [--rounds 3]
                            [--repetitions 3] [--min-time 0.3] [--field ns_per_beam]
 Run it on an idle machine (no build, no other job): the rounds alternate so that
 a drift of the machine's speed shows in the spread instead of in the ratio.
+Each round runs a fresh copy of each program (--same-files: the files given):
+where a file's pages sit in memory can make one and the same binary take
+1.5 times as long (docs/performance.md, "Benchmarking: where a binary's pages
+sit"), so a bad placement shows in the spread instead of biasing one side.
 """
 import argparse
 import os
+import shutil
 import statistics
 import sys
+import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import benchlib  # noqa: E402
@@ -29,14 +35,22 @@ def main():
     ap.add_argument("--repetitions", type=int, default=3)
     ap.add_argument("--min-time", default="0.3")
     ap.add_argument("--field", default="ns_per_beam")
+    ap.add_argument("--same-files", action="store_true", help="run the given files, not a copy per round")
     a = ap.parse_args()
     print(f"{benchlib.utc_now()}: {benchlib.cpu_model()}, {benchlib.core_count()[0]} cores, "
           f"native {benchlib.vector_width()}; load average before {benchlib.load_average()}")
     rounds = {"base": [], "new": []}
-    for _ in range(a.rounds):
-        for which, exe in (("base", a.base), ("new", a.new)):
-            r = benchlib.run_benchmark(exe, a.repetitions, a.min_time, a.filter)
-            rounds[which].append({n: r.median[n].get(a.field) for n in r.names})
+    with tempfile.TemporaryDirectory(prefix="ab_bench_") as tmp:
+        for k in range(a.rounds):
+            for which, exe in (("base", a.base), ("new", a.new)):
+                if not a.same_files:
+                    copy = os.path.join(tmp, f"{which}{k}_{os.path.basename(exe)}")
+                    shutil.copy2(exe, copy)
+                    exe = copy
+                r = benchlib.run_benchmark(exe, a.repetitions, a.min_time, a.filter)
+                # The copies are kept to the end: a copy written over freed pages
+                # would often get the same ones.
+                rounds[which].append({n: r.median[n].get(a.field) for n in r.names})
     names = []
     for which in ("base", "new"):
         for rd in rounds[which]:
