@@ -17,7 +17,6 @@ sit"), so a bad placement shows in the spread instead of biasing one side.
 """
 import argparse
 import os
-import shutil
 import statistics
 import sys
 import tempfile
@@ -44,12 +43,8 @@ def main():
         for k in range(a.rounds):
             for which, exe in (("base", a.base), ("new", a.new)):
                 if not a.same_files:
-                    copy = os.path.join(tmp, f"{which}{k}_{os.path.basename(exe)}")
-                    shutil.copy2(exe, copy)
-                    exe = copy
+                    exe = benchlib.fresh_copy(exe, tmp, f"{which}{k}")
                 r = benchlib.run_benchmark(exe, a.repetitions, a.min_time, a.filter)
-                # The copies are kept to the end: a copy written over freed pages
-                # would often get the same ones.
                 rounds[which].append({n: r.median[n].get(a.field) for n in r.names})
     names = []
     for which in ("base", "new"):

@@ -18,6 +18,7 @@ import json
 import os
 import platform
 import re
+import shutil
 import statistics
 import subprocess
 import sys
@@ -222,6 +223,18 @@ def _spread(v):
     if d == 0:
         return 0.0
     return d / abs(m) if m else float("inf")
+
+
+def fresh_copy(exe, directory, tag):
+    """A copy of the program exe in directory (named by tag), for one round of
+    an A/B: where a file's pages sit in memory can make the same binary take
+    1.5 times as long (docs/performance.md, "Benchmarking: where a binary's
+    pages sit"), so each round runs its own copy and a bad placement shows in
+    the spread.  The caller keeps the copies to the end of its run: a copy
+    written over freed pages would often get the same ones."""
+    dst = os.path.join(str(directory), f"{tag}_{os.path.basename(str(exe))}")
+    shutil.copy2(str(exe), dst)
+    return dst
 
 
 def run_benchmark(exe, repetitions, min_time=None, filter=None, extra=()):

@@ -28,6 +28,7 @@ Timings are only meaningful on an otherwise idle machine.
 import argparse
 import statistics
 import sys
+import tempfile
 from pathlib import Path
 
 import benchlib
@@ -58,11 +59,14 @@ ROWS = [  # (benchmark run_name prefix, what it is, per-what counter)
 ]
 
 
-def collect(build, min_time):
-    """{row prefix: value} of one round for one build (each a median of 3 repetitions)."""
+def collect(build, min_time, copies, tag):
+    """{row prefix: value} of one round for one build (each a median of 3
+    repetitions), from fresh copies of its programs in the directory copies."""
     out = {}
-    runs = [benchlib.run_benchmark(Path(build) / "bench" / "bench_lattice", 3, min_time, LATTICE),
-            benchlib.run_benchmark(Path(build) / "bench" / "bench_kernels", 3, min_time, KERNELS)]
+    lattice = benchlib.fresh_copy(Path(build) / "bench" / "bench_lattice", copies, tag)
+    kernels = benchlib.fresh_copy(Path(build) / "bench" / "bench_kernels", copies, tag)
+    runs = [benchlib.run_benchmark(lattice, 3, min_time, LATTICE),
+            benchlib.run_benchmark(kernels, 3, min_time, KERNELS)]
     for run in runs:
         for name in run.names:
             for prefix, _, counter in ROWS:
@@ -89,11 +93,12 @@ def main():
             sys.exit(f"{b}: no bench/bench_lattice (build the benchmarks first)")
     samples = {k: {} for k in builds}
     load_before = benchlib.load_average()
-    for r in range(a.rounds):
-        for key, build in builds.items():
-            print(f"round {r + 1}/{a.rounds}: {key[0]} {key[1]} ({build})", file=sys.stderr)
-            for prefix, v in collect(build, a.min_time).items():
-                samples[key].setdefault(prefix, []).append(v)
+    with tempfile.TemporaryDirectory(prefix="vector_widths_") as copies:
+        for r in range(a.rounds):
+            for key, build in builds.items():
+                print(f"round {r + 1}/{a.rounds}: {key[0]} {key[1]} ({build})", file=sys.stderr)
+                for prefix, v in collect(build, a.min_time, copies, f"{key[0]}_{key[1]}_{r}").items():
+                    samples[key].setdefault(prefix, []).append(v)
     load_after = benchlib.load_average()
 
     native = benchlib.vector_width()
@@ -102,7 +107,8 @@ def main():
         f"Machine: {benchlib.cpu_model()}, {benchlib.core_count()[0]} logical CPUs, native vector "
         f"width {native}; 'native' is `-march=native`, 'AVX2' is `-march=x86-64-v3` run on the same CPU "
         f"(the AVX2 code path, 16 vector registers, no AVX-512). {a.rounds} alternated rounds of the four "
-        f"builds; each value is the median over the rounds of a round's median of 3 repetitions "
+        f"builds, each round from fresh copies of their programs; each value is the median over the rounds "
+        f"of a round's median of 3 repetitions "
         f"(min-time {a.min_time} s), with the minimum over the rounds in brackets. ns per beam, "
         f"1 thread, the 5700-element cylinder (40 065 beams) for the loops and steps, a "
         f"cache-resident batch for `update_beam`/`update_beams`. Load average before/after: "
