@@ -69,18 +69,8 @@ int main(int argc, char** argv) {
       r_mu.push_back(c.r_mu), E_mu.push_back(c.E_mu), E_M.push_back(c.E_macro), nu_M.push_back(c.nu_macro);
       beams = int(s.beams.size()), n_el = s.element_count();
     }
-    auto mean = [](const std::vector<double>& v) {
-      double m = 0;
-      for (double x : v) m += x;
-      return m / double(v.size());
-    };
-    auto stdev = [&](const std::vector<double>& v) {
-      if (v.size() < 2) return 0.0;
-      const double m = mean(v);
-      double s2 = 0;
-      for (double x : v) s2 += (x - m) * (x - m);
-      return std::sqrt(s2 / double(v.size() - 1));
-    };
+    using dbm::examples::mean;
+    using dbm::examples::sample_stdev;
     sum.set("elements", n_el).set("beams", beams).set("steps", nullptr).set("dt", nullptr);
     sum.set("lattice", lattice.lattice).set("drop_faces", lattice.drop_faces);
     if (lattice.lattice == "packed")
@@ -89,14 +79,14 @@ int main(int argc, char** argv) {
                                         {"contact_gap", lattice.packing.contact_gap}});
     sum.set("seeds", seeds).set("E_target_Pa", E_target).set("nu_target", nu_target).set("nu_mu", nu_mu);
     sum.set("E_mu_Pa", mean(E_mu)).set("r_mu", mean(r_mu)).set("E_macro_Pa", mean(E_M)).set("nu_macro", mean(nu_M));
-    sum.set("E_mu_Pa_std", stdev(E_mu)).set("r_mu_std", stdev(r_mu));
+    sum.set("E_mu_Pa_std", sample_stdev(E_mu)).set("r_mu_std", sample_stdev(r_mu));
     sum.set("E_mu_Pa_range", std::vector<double>{*std::min_element(E_mu.begin(), E_mu.end()),
                                                  *std::max_element(E_mu.begin(), E_mu.end())});
     sum.set("r_mu_range", std::vector<double>{*std::min_element(r_mu.begin(), r_mu.end()),
                                               *std::max_element(r_mu.begin(), r_mu.end())});
     const std::string path = sum.write(opt.out);
     std::printf("mean over %d seed(s): r_mu = %.4f (std %.2g), E_mu = %.4g Pa (std %.2g)\n", seeds,
-                mean(r_mu), stdev(r_mu), mean(E_mu), stdev(E_mu));
+                mean(r_mu), sample_stdev(r_mu), mean(E_mu), sample_stdev(E_mu));
     std::printf("wrote %s/calibration.csv and %s\n", opt.out.c_str(), path.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "calibrate: %s\n", e.what());

@@ -73,23 +73,13 @@ int main(int argc, char** argv) {
         steps += r.steps;
         peaks.push_back(r.peak_stress), gfs.push_back(r.Gf), walls.push_back(wall);
       }
-      auto mean = [](const std::vector<double>& v) {
-        double m = 0;
-        for (double x : v) m += x;
-        return m / double(v.size());
-      };
-      auto stdev = [&](const std::vector<double>& v) {
-        if (v.size() < 2) return 0.0;
-        const double m = mean(v);
-        double q = 0;
-        for (double x : v) q += (x - m) * (x - m);
-        return std::sqrt(q / double(v.size() - 1));
-      };
+      using dbm::examples::mean;
+      using dbm::examples::sample_stdev;
       per_size.push_back({{"elements", n}, {"seeds", seeds},
-                          {"peak_stress_Pa", {{"mean", mean(peaks)}, {"std", stdev(peaks)},
+                          {"peak_stress_Pa", {{"mean", mean(peaks)}, {"std", sample_stdev(peaks)},
                                               {"min", *std::min_element(peaks.begin(), peaks.end())},
                                               {"max", *std::max_element(peaks.begin(), peaks.end())}}},
-                          {"Gf_J_m2", {{"mean", mean(gfs)}, {"std", stdev(gfs)},
+                          {"Gf_J_m2", {{"mean", mean(gfs)}, {"std", sample_stdev(gfs)},
                                        {"min", *std::min_element(gfs.begin(), gfs.end())},
                                        {"max", *std::max_element(gfs.begin(), gfs.end())}}},
                           {"wall_s_mean", mean(walls)}, {"max_energy_error", worst_balance}});

@@ -66,6 +66,22 @@ inline bool report_energy_balance(double max_energy_error) {
   return holds;
 }
 
+/// Mean of the values (of seeds' results); NaN for none.
+inline double mean(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m += x;
+  return v.empty() ? std::nan("") : m / double(v.size());
+}
+
+/// Sample standard deviation (n - 1 in the denominator); 0 for fewer than two values.
+inline double sample_stdev(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  const double m = mean(v);
+  double q = 0;
+  for (double x : v) q += (x - m) * (x - m);
+  return std::sqrt(q / double(v.size() - 1));
+}
+
 /// The number of threads a parallel region will use (1 without OpenMP).
 inline int threads_in_use() {
 #ifdef _OPENMP

@@ -369,6 +369,19 @@ TEST_CASE("notched plates: no element in a notch, no beam across one") {
       for (std::uint64_t seed : {1u, 2u}) check_plate(p, with(n, seed));
 }
 
+TEST_CASE("the area the notches cover: their union, overlaps counted once") {
+  using dbm::lattice::detail::notched_area;
+  CHECK(notched_area(0, 1, 0, 2, {}) == 0.0);
+  // Two overlapping squares of 0.4: 0.16 + 0.16 - 0.2^2 = 0.28; a third inside the first adds nothing.
+  const std::vector<notch> two{{0.1, 0.5, 0.1, 0.5}, {0.3, 0.7, 0.3, 0.7}};
+  CHECK(notched_area(0, 1, 0, 1, two) == doctest::Approx(0.28).epsilon(1e-14));
+  std::vector<notch> three = two;
+  three.push_back({0.2, 0.3, 0.2, 0.3});
+  CHECK(notched_area(0, 1, 0, 1, three) == doctest::Approx(0.28).epsilon(1e-14));
+  // Touching along an edge: the sum of the two.
+  CHECK(notched_area(0, 1, 0, 1, {{0, 0.5, 0, 0.25}, {0.5, 1, 0, 0.25}}) == doctest::Approx(0.25).epsilon(1e-14));
+}
+
 TEST_CASE("same seed, same specimen bit for bit; another seed, another specimen") {
   const specimen a = build_specimen(paper_cylinder, with(1700, 1));
   const specimen b = build_specimen(paper_cylinder, with(1700, 1));

@@ -363,6 +363,30 @@ struct region {
   }
 };
 
+/// Area of the rectangle [y0, y1] x [z0, z1] (y-z plane) inside the union of
+/// the notches, which lie within it: exact, on the grid of the rectangle's and
+/// the notches' edges, each of whose cells is inside a notch or outside all.
+inline double notched_area(double y0, double y1, double z0, double z1, const std::vector<notch>& notches) {
+  std::vector<double> ys{y0, y1}, zs{z0, z1};
+  for (const notch& n : notches) {
+    ys.insert(ys.end(), {n.y_min, n.y_max});
+    zs.insert(zs.end(), {n.z_min, n.z_max});
+  }
+  std::sort(ys.begin(), ys.end());
+  std::sort(zs.begin(), zs.end());
+  double notched = 0;
+  for (std::size_t a = 0; a + 1 < ys.size(); ++a)
+    for (std::size_t b = 0; b + 1 < zs.size(); ++b) {
+      const double ym = 0.5 * (ys[a] + ys[a + 1]), zm = 0.5 * (zs[b] + zs[b + 1]);
+      for (const notch& n : notches)
+        if (ym >= n.y_min && ym <= n.y_max && zm >= n.z_min && zm <= n.z_max) {
+          notched += (ys[a + 1] - ys[a]) * (zs[b + 1] - zs[b]);
+          break;
+        }
+    }
+  return notched;
+}
+
 /// Does the segment a-b meet the open rectangle (y_min, y_max) x (z_min, z_max) of a
 /// notch (y-z plane)? Liang-Barsky clipping of the segment's parameter interval.
 inline bool segment_crosses_notch(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
@@ -1250,21 +1274,8 @@ inline specimen build_specimen(const plate& p, const specimen_options& o) {
   r.lo = Eigen::Vector3d(0, 0, 0);
   r.hi = Eigen::Vector3d(p.thickness, p.width, p.height);
   r.notches = p.notches;
-  // Material area: the plate less the union of the notches (exact, on the grid of
-  // the notches' edges).
-  std::vector<double> ys{0, p.width}, zs{0, p.height};
-  for (const notch& n : p.notches) {
-    ys.insert(ys.end(), {n.y_min, n.y_max});
-    zs.insert(zs.end(), {n.z_min, n.z_max});
-  }
-  std::sort(ys.begin(), ys.end());
-  std::sort(zs.begin(), zs.end());
-  double notched = 0;
-  for (std::size_t a = 0; a + 1 < ys.size(); ++a)
-    for (std::size_t b = 0; b + 1 < zs.size(); ++b) {
-      const double ym = 0.5 * (ys[a] + ys[a + 1]), zm = 0.5 * (zs[b] + zs[b + 1]);
-      if (r.in_notch(Eigen::Vector3d(0, ym, zm))) notched += (ys[a + 1] - ys[a]) * (zs[b + 1] - zs[b]);
-    }
+  // Material area: the plate less the union of the notches.
+  const double notched = detail::notched_area(0, p.width, 0, p.height, p.notches);
   r.measure = std::max(0.0, p.width * p.height - notched);
   r.smallest = std::min(p.width, p.height);
   specimen s = detail::build(r, o);
@@ -1435,25 +1446,8 @@ inline double mid_plane_area(const specimen& s, int axis) {
       const Eigen::Vector3d lo = s.bounds.min(), hi = s.bounds.max();
       std::vector<std::pair<double, double>> cut;
       if (axis == 0) {
-        // The plate's area in the y-z plane less the notches (cells of a grid).
-        std::vector<double> ys{lo.y(), hi.y()}, zs{lo.z(), hi.z()};
-        for (const notch& n : s.notches) {
-          ys.insert(ys.end(), {n.y_min, n.y_max});
-          zs.insert(zs.end(), {n.z_min, n.z_max});
-        }
-        std::sort(ys.begin(), ys.end());
-        std::sort(zs.begin(), zs.end());
-        double notched = 0;
-        for (std::size_t a = 0; a + 1 < ys.size(); ++a)
-          for (std::size_t b = 0; b + 1 < zs.size(); ++b) {
-            const double ym = 0.5 * (ys[a] + ys[a + 1]), zm = 0.5 * (zs[b] + zs[b + 1]);
-            for (const notch& n : s.notches)
-              if (ym >= n.y_min && ym <= n.y_max && zm >= n.z_min && zm <= n.z_max) {
-                notched += (ys[a + 1] - ys[a]) * (zs[b + 1] - zs[b]);
-                break;
-              }
-          }
-        return e.y() * e.z() - notched;
+        // The plate's area in the y-z plane less the notches.
+        return e.y() * e.z() - detail::notched_area(lo.y(), hi.y(), lo.z(), hi.z(), s.notches);
       }
       for (const notch& n : s.notches) {
         if (axis == 1 && c.y() >= n.y_min && c.y() <= n.y_max) cut.push_back({n.z_min, n.z_max});
