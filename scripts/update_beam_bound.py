@@ -15,10 +15,14 @@ HEAD (`git archive`; the working tree and the library are not touched):
   no atan2       forced, and the torsion's atan2 replaced by its sine;
   no sqrt, div   forced, every kernel_sqrt replaced by one multiply-add and
                  stage 1's five divisions by one multiply each;
-  none of them   forced, no atan2, no sqrt, no division.
+  none of them   forced, no atan2, no sqrt, no division;
+  two lanes      the branch as is, and stage 1's work for the two ends (end
+                 axes, transports, tilts) in the two lanes of a GCC vector
+                 (scripts/update_beam_bound_two_lanes.patch): fewer
+                 instructions, the same operations.
 
-The patched variants compute wrong numbers: they are timing bounds, not
-kernels.  Each is built at the machine's width (-march=native) and at the AVX2
+The patched variants compute wrong numbers (two lanes: the same numbers but
+for rounding): they are timing bounds, not kernels.  Each is built at the machine's width (-march=native) and at the AVX2
 baseline (-march=x86-64-v3, with --widths); the rounds alternate the variants,
 each round runs fresh copies of the programs (benchlib.fresh_copy), and the
 section "update-beam-bound" of docs/performance.md gets the median over the
@@ -45,6 +49,7 @@ REPO = Path(__file__).resolve().parent.parent
 SCRIPT = "scripts/update_beam_bound.py"
 BEGIN, END = benchlib.markers("update-beam-bound", SCRIPT)
 BENCH = "BM_update_beam_far<double>"
+TWO_LANES_PATCH = REPO / "scripts" / "update_beam_bound_two_lanes.patch"
 
 # (file, text at HEAD, replacement): each text must occur exactly once.  The
 # macros exist only in the scratch copy; DBM_BOUND_DIV is defined beside its uses.
@@ -76,6 +81,7 @@ VARIANTS = [  # (key, label, defines)
     ("no_atan", "forced, no atan2", ["FORCE_FAR", "NO_ATAN"]),
     ("no_sqrt_div", "forced, no sqrt, no division", ["FORCE_FAR", "NO_SQRT", "NO_DIV"]),
     ("none", "forced, none of them", ["FORCE_FAR", "NO_ATAN", "NO_SQRT", "NO_DIV"]),
+    ("two_lanes", "the two ends in two lanes (branch as is)", ["TWO_LANES"]),
 ]
 WIDTHS = {"native": ("-march=native", "ON", ""), "avx2": ("-march=x86-64-v3", "OFF", "-march=x86-64-v3")}
 
@@ -97,6 +103,8 @@ def patched_tree(dest):
     src = dest / "src"
     with tarfile.open(tar) as t:
         t.extractall(src)
+    # The two-lane variant's code, under its own macro (inactive in the others).
+    sh(["git", "apply", str(TWO_LANES_PATCH)], cwd=str(src))
     for rel, old, new in PATCHES:
         p = src / rel
         text = p.read_text()
@@ -202,6 +210,15 @@ def main():
                  + " What is left is the multiply-adds, loads and stores of the model's stage 1 "
                  "(two quaternion products, two transports, the frame, two tilts), the branch's "
                  "test and the loads.")
+    lines.append("")
+    lines.append("The two ends' work in two lanes: " + ", ".join(
+        f"{names[w]} {med[(w, 'two_lanes')]:.1f} against {med[(w, 'as_is')]:.1f} "
+        f"({med[(w, 'two_lanes')] / med[(w, 'as_is')]:.2f})" for w in widths)
+        + (": fewer instructions for the same operations take at most "
+           f"{(1 - min(med[(w, 'two_lanes')] / med[(w, 'as_is')] for w in widths)):.0%} off; the instruction "
+           "count is not what sets the path's time." if all(med[(w, "two_lanes")] > 0.9 * med[(w, "as_is")]
+                                                            for w in widths)
+           else "."))
     benchlib.write_section(a.doc, BEGIN, END, "\n".join(lines), "# Performance\n")
     print("\n".join(lines))
 
