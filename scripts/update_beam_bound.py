@@ -182,7 +182,8 @@ def main():
         f"`{BENCH}` (4096 beams, each one undamaged and far below its elastic limit: "
         "`one_beam_step`'s first branch, no law), built from patched copies of the sources "
         f"at {head}: the variants below replace stage 1's long-latency operations by a "
-        "multiply each (their numbers are wrong: timing bounds, not kernels). ns per beam, "
+        "multiply each (their numbers are wrong: timing bounds, not kernels), or compute the "
+        "two ends' work in two lanes. ns per beam, "
         f"median over {a.rounds} alternated rounds (each the median of {a.repetitions} "
         "repetitions, a fresh copy of the program per round); spread = (max - min) / median "
         "of the rounds.",
