@@ -42,6 +42,14 @@ endforeach()
 
 add_subdirectory(downstream)
 
+# The measuring scripts that write docs/*.md: they parse, and their shared
+# section writer (scripts/benchlib.py) replaces only its own block.
+find_program(DBM_PYTHON3 NAMES python3)
+if(DBM_PYTHON3)
+  add_test(NAME scripts COMMAND ${DBM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_scripts.py
+                                ${dbm_SOURCE_DIR}/scripts)
+endif()
+
 # The batched beam loop must stay vectorised (GCC's report on one translation
 # unit per model, AVX2 baseline): tests/vectorise/check.cmake.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
