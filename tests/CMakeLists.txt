@@ -44,7 +44,9 @@ add_subdirectory(downstream)
 
 # The measuring scripts that write docs/*.md: they parse, and their shared
 # section writer (scripts/benchlib.py) replaces only its own block.
-find_program(DBM_PYTHON3 NAMES python3)
+# Debian's python3, as the scripts' shebang (and the same cached lookup as
+# coupling/lammps/CMakeLists.txt: a python3 first on PATH may lack numpy).
+find_program(DBM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(DBM_PYTHON3)
   add_test(NAME scripts COMMAND ${DBM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_scripts.py
                                 ${dbm_SOURCE_DIR}/scripts)
