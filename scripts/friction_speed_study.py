@@ -33,6 +33,8 @@ import energy_conjugate_study as study  # noqa: E402  (runner)
 RUNS = {0.05: (0.2, 0.5, 1.0, 2.0), 0.01: (0.2, 0.5, 1.0, 2.0), 0.002: (0.5, 2.0)}
 BEGIN, END = benchlib.markers("friction-speed", "scripts/friction_speed_study.py")
 DOC = os.path.join(root, "docs", "friction.md")
+# The heading of scripts/friction_study.py's findings: this block stands before it.
+FINDINGS_HEADING = "\n## What the runs show"
 
 
 def name(speed, mu):
@@ -164,11 +166,10 @@ def write(lines):
     """The block between its markers (benchlib.write_section); the first time,
     its markers go before the findings of scripts/friction_study.py."""
     doc = open(DOC).read() if os.path.exists(DOC) else ""
-    heading = "\n## What the runs show"
-    if BEGIN not in doc and heading in doc:
-        head, rest = doc.split(heading, 1)
+    if BEGIN not in doc and FINDINGS_HEADING in doc:
+        head, rest = doc.split(FINDINGS_HEADING, 1)
         with open(DOC, "w") as out:
-            out.write(head + "\n" + BEGIN + "\n" + END + "\n" + heading + rest)
+            out.write(head + "\n" + BEGIN + "\n" + END + "\n" + FINDINGS_HEADING + rest)
     benchlib.write_section(DOC, BEGIN, END, "\n".join(lines), "# Friction on the closed faces")
 
 

@@ -27,6 +27,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(root, "scripts"))
 import energy_conjugate_study as study  # noqa: E402  (runner, summaries, curves)
+import friction_speed_study as speed  # noqa: E402  (its block's markers and place)
 
 MUS_FIG13 = (0.0, 0.2, 0.5, 1.0)
 MU = 0.5  # the scenes' coefficient (a mortar-on-mortar order of magnitude)
@@ -295,11 +296,11 @@ def main():
     text = "\n".join(lines) + "\n"
     # The block scripts/friction_speed_study.py generates is kept, before the findings.
     old = open(doc).read() if os.path.exists(doc) else ""
-    begin, end = "<!-- BEGIN friction-speed", "<!-- END friction-speed -->"
-    if begin in old and end in old and "\n## What the runs show" in text:
+    begin, end = speed.BEGIN, speed.END
+    if begin in old and end in old and speed.FINDINGS_HEADING in text:
         kept = begin + old.split(begin, 1)[1].split(end, 1)[0] + end
-        head, rest = text.split("\n## What the runs show", 1)
-        text = head + "\n" + kept + "\n\n## What the runs show" + rest
+        head, rest = text.split(speed.FINDINGS_HEADING, 1)
+        text = head + "\n" + kept + "\n" + speed.FINDINGS_HEADING + rest
     with open(doc, "w") as out:
         out.write(text)
     print("wrote docs/friction.md")
