@@ -83,7 +83,7 @@ VARIANTS = [  # (key, label, defines)
     ("none", "forced, none of them", ["FORCE_FAR", "NO_ATAN", "NO_SQRT", "NO_DIV"]),
     ("two_lanes", "the two ends in two lanes (branch as is)", ["TWO_LANES"]),
 ]
-WIDTHS = {"native": ("-march=native", "ON", ""), "avx2": ("-march=x86-64-v3", "OFF", "-march=x86-64-v3")}
+WIDTHS = {"native": ("ON", ""), "avx2": ("OFF", "-march=x86-64-v3")}  # DBM_NATIVE, extra flags
 
 
 def sh(cmd, **kw):
@@ -117,7 +117,7 @@ def patched_tree(dest):
 
 def build(src, work, key, defines, width, jobs):
     b = work / f"build-{width}-{key}"
-    march, native, extra = WIDTHS[width]
+    native, extra = WIDTHS[width]
     flags = " ".join([extra] + [f"-DDBM_BOUND_{d}" for d in defines]).strip()
     sh(["cmake", "-S", str(src), "-B", str(b), "-DCMAKE_BUILD_TYPE=Release", "-DDBM_BUILD_TESTS=OFF",
         "-DDBM_BUILD_EXAMPLES=OFF", f"-DDBM_NATIVE={native}", f"-DCMAKE_CXX_FLAGS={flags}"])
@@ -154,7 +154,6 @@ def main():
         flags = benchlib.compile_flags(builds[(widths[0], "as_is")], "bench_kernels", cache)
         load_before, started = benchlib.load_average(), benchlib.utc_now()
         samples = {k: [] for k in builds}
-        share = {}
         copies = work / "copies"
         copies.mkdir(exist_ok=True)
         for r in range(a.rounds):
@@ -164,14 +163,13 @@ def main():
                 if BENCH not in run.median:
                     sys.exit(f"{exe}: no {BENCH} in its output")
                 samples[(w, key)].append(run.median[BENCH]["ns_per_beam"])
-                share[(w, key)] = run.median[BENCH].get("far_below_share")
+                share = run.median[BENCH].get("far_below_share")
+                if key == "as_is" and share != 1.0:
+                    sys.exit(f"{w}: as is, far_below_share = {share}, not 1: "
+                             "the benchmark no longer runs the far branch only")
                 print(f"round {r + 1}: {w} {key}: {samples[(w, key)][-1]:.2f} ns", file=sys.stderr)
         load_after, ended = benchlib.load_average(), benchlib.utc_now()
 
-    for w in widths:
-        if share.get((w, "as_is")) != 1.0:
-            sys.exit(f"{w}: as is, far_below_share = {share.get((w, 'as_is'))}, not 1: "
-                     "the benchmark no longer runs the far branch only")
     med = {k: statistics.median(v) for k, v in samples.items()}
     spread = {k: (max(v) - min(v)) / statistics.median(v) for k, v in samples.items()}
     names = {"native": f"native ({benchlib.vector_width()})", "avx2": "AVX2 (`-march=x86-64-v3`)"}
@@ -212,14 +210,16 @@ def main():
                  "(two quaternion products, two transports, the frame, two tilts), the branch's "
                  "test and the loads.")
     lines.append("")
+    lanes = {w: med[(w, "two_lanes")] / med[(w, "as_is")] for w in widths}
+    gain = 1 - min(lanes.values())
+    verdict = "."
+    if gain < 0.1:
+        verdict = ((f": fewer instructions for the same operations take at most {gain:.0%} off"
+                    if gain > 0 else ": fewer instructions for the same operations take nothing off")
+                   + "; the instruction count is not what sets the path's time.")
     lines.append("The two ends' work in two lanes: " + ", ".join(
-        f"{names[w]} {med[(w, 'two_lanes')]:.1f} against {med[(w, 'as_is')]:.1f} "
-        f"({med[(w, 'two_lanes')] / med[(w, 'as_is')]:.2f})" for w in widths)
-        + (": fewer instructions for the same operations take at most "
-           f"{(1 - min(med[(w, 'two_lanes')] / med[(w, 'as_is')] for w in widths)):.0%} off; the instruction "
-           "count is not what sets the path's time." if all(med[(w, "two_lanes")] > 0.9 * med[(w, "as_is")]
-                                                            for w in widths)
-           else "."))
+        f"{names[w]} {med[(w, 'two_lanes')]:.1f} against {med[(w, 'as_is')]:.1f} ({lanes[w]:.2f})"
+        for w in widths) + verdict)
     benchlib.write_section(a.doc, BEGIN, END, "\n".join(lines), "# Performance\n")
     print("\n".join(lines))
 
