@@ -1,0 +1,284 @@
+// dbm — contact between elements that share no beam, for the reference lattice
+// integrator (docs/model.md section 8.7).
+//
+// The paper lets the DEM detect contact between discrete elements that are not
+// bonded (frictionless); a bonded pair's contact is its beam's closure
+// (closure.hpp), so bonded pairs are left out here.
+//
+// Detection: a uniform cell grid (cell size >= 2 max radius + skin) builds a
+// Verlet list of the pairs i < j whose centres are closer than r_i + r_j + skin,
+// sorted by (i, j).  It is rebuilt when an element has moved more than half the
+// skin since the last build (LAMMPS's and LIGGGHTS's rule): until then no pair
+// outside the list can have come closer than r_i + r_j.
+//
+// Law: a frictionless linear normal spring on overlap
+// delta = r_i + r_j - |x_j - x_i| > 0: a force k_n delta along the line of
+// centres, pushing apart, stored energy k_n delta^2 / 2.  Stiffness:
+//     k_n = E_mu pi r_c^2 / (r_i + r_j),   r_c = r_mu (r_i + r_j) / 2,
+// eq 14's K_closure = D E0 A / L0 at D = 1 on the section A = pi r_c^2 a beam
+// between these two elements would get (the specimen builder's beam radius)
+// and the length L0 = r_i + r_j of a pair that just touches.  Why not eq 14's
+// own Voronoi face: an unbonded pair shares no face (its cells are not
+// neighbours, or the face was dropped), so a face area would have to be
+// invented; the beam section follows from the two radii alone and gives the
+// stiffness a broken bond's contact would have on its own section.
+//
+// Determinism: per-pair forces in the list's order, then per element the sum
+// over its pair ends in increasing pair order (only the pairs in overlap
+// count, so the result does not depend on when the list was rebuilt): the
+// same bits for any number of OpenMP threads and after a restart.  No
+// allocation between rebuilds.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace dbm {
+namespace lattice {
+
+/// How the integrator's contacts are set up (integrator::enable_contacts).
+struct contact_options {
+  /// Verlet skin, a fraction of the mean element radius.
+  double skin = 0.3;
+  /// r_mu of the contact section r_c = r_mu (r_i + r_j) / 2; <= 0: the mean
+  /// over the lattice's beams of radius / ((R_i + R_j) / 2), i.e. the r_mu
+  /// the specimen builder gave them.
+  double r_mu = 0;
+  /// Contacts per element counted in the stable time step's bound, each at the
+  /// stiffest partner (largest radius) and the lightest mass of the lattice:
+  /// 12, the kissing number of equal spheres.
+  int neighbours = 12;
+};
+
+/// What the contacts do now: the pairs in overlap and the largest overlap
+/// over the mean element radius.
+struct contact_stats {
+  int count = 0;
+  double largest_overlap = 0;
+};
+
+/// k_n / (r_i + r_j) for modulus E0 and radius factor r_mu:
+/// E0 pi r_mu^2 / 4 (k_n = E0 pi (r_mu (r_i + r_j) / 2)^2 / (r_i + r_j)).
+inline double contact_stiffness_factor(double E0, double r_mu) {
+  return E0 * 3.141592653589793238462643383279502884 * r_mu * r_mu / 4;
+}
+
+/// The Verlet list and the per-pair forces (T: the elements' scalar).
+template <class T>
+class contact_list {
+public:
+  using vec = Eigen::Matrix<T, 3, 1>;
+
+  contact_list() = default;
+  /// radius: per element; bonds: the beams' pairs (i, j) in any order, never
+  /// listed; skin in length units; stiffness_factor: k_n / (r_i + r_j).
+  contact_list(std::vector<T> radius, const std::vector<std::pair<int, int>>& bonds, T skin, T stiffness_factor)
+      : radius_(std::move(radius)), skin_(skin), k_factor_(stiffness_factor) {
+    const int n = element_count();
+    bond_offset_.assign(std::size_t(n) + 1, 0);
+    for (const auto& b : bonds) ++bond_offset_[std::size_t(std::min(b.first, b.second)) + 1];
+    for (int i = 0; i < n; ++i) bond_offset_[std::size_t(i) + 1] += bond_offset_[std::size_t(i)];
+    bond_j_.assign(bonds.size(), 0);
+    std::vector<int> fill(bond_offset_.begin(), bond_offset_.end() - 1);
+    for (const auto& b : bonds)
+      bond_j_[std::size_t(fill[std::size_t(std::min(b.first, b.second))]++)] = std::max(b.first, b.second);
+    for (int i = 0; i < n; ++i)
+      std::sort(bond_j_.begin() + bond_offset_[std::size_t(i)], bond_j_.begin() + bond_offset_[std::size_t(i) + 1]);
+    r_max_ = T(0);
+    double sum = 0;
+    for (T r : radius_) r_max_ = std::max(r_max_, r), sum += double(r);
+    r_mean_ = n > 0 ? sum / n : 0.0;
+    reference_.resize(std::size_t(n));
+    cell_of_.resize(std::size_t(n));
+    cell_elements_.resize(std::size_t(n));
+    end_offset_.resize(std::size_t(n) + 1);
+  }
+
+  int element_count() const { return int(radius_.size()); }
+  bool bonded(int i, int j) const {
+    if (i > j) std::swap(i, j);
+    const auto b = bond_j_.begin() + bond_offset_[std::size_t(i)], e = bond_j_.begin() + bond_offset_[std::size_t(i) + 1];
+    return std::binary_search(b, e, j);
+  }
+  /// The candidate pairs (i < j), sorted.
+  const std::vector<std::pair<int, int>>& pairs() const { return pairs_; }
+  long rebuilds() const { return rebuilds_; }
+  double mean_radius() const { return r_mean_; }
+  T skin() const { return skin_; }
+  T stiffness(int i, int j) const { return k_factor_ * (radius_[std::size_t(i)] + radius_[std::size_t(j)]); }
+
+  /// Rebuilds the list if an element moved more than half the skin since the
+  /// last build (or there was none); true if it did.
+  bool update(const std::vector<vec>& x, int parallel_threshold) {
+    if (!built_) {
+      rebuild(x);
+      return true;
+    }
+    const int n = element_count();
+    const T limit = T(0.25) * skin_ * skin_;
+    bool moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : moved) if (n >= parallel_threshold)
+    for (int i = 0; i < n; ++i) moved = moved || (x[std::size_t(i)] - reference_[std::size_t(i)]).squaredNorm() > limit;
+    if (moved) rebuild(x);
+    return moved;
+  }
+
+  /// Builds the list from the positions x (cell grid, then sorted by (i, j)).
+  void rebuild(const std::vector<vec>& x) {
+    const int n = element_count();
+    ++rebuilds_;
+    built_ = true;
+    std::copy(x.begin(), x.end(), reference_.begin());
+    pairs_.clear();
+    if (n == 0) return;
+    vec lo = x[0], hi = x[0];
+    for (const auto& p : x) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    // Fragments flying apart could make the grid huge: cells grow until there
+    // are at most about 8 per element.
+    double cell = double(T(2) * r_max_ + skin_);
+    if (!(cell > 0) || !lo.allFinite() || !hi.allFinite()) return;  // the beams' gather reports non-finite
+    const double most = 8.0 * n + 64;
+    for (;;) {
+      double cells = 1;
+      for (int d = 0; d < 3; ++d) cells *= std::floor(double(hi[d] - lo[d]) / cell) + 1;
+      if (cells <= most) break;
+      cell *= std::cbrt(cells / most) * 1.001;
+    }
+    std::int64_t dim[3];
+    for (int d = 0; d < 3; ++d) dim[d] = std::int64_t(double(hi[d] - lo[d]) / cell) + 1;
+    const std::size_t ncells = std::size_t(dim[0] * dim[1] * dim[2]);
+    cell_start_.assign(ncells + 1, 0);
+    auto coord = [&](const vec& p, int d) {
+      return std::min<std::int64_t>(dim[d] - 1, std::int64_t(double(p[d] - lo[d]) / cell));
+    };
+    for (int i = 0; i < n; ++i) {
+      const auto& p = x[std::size_t(i)];
+      const std::size_t c = std::size_t(coord(p, 0) + dim[0] * (coord(p, 1) + dim[1] * coord(p, 2)));
+      cell_of_[std::size_t(i)] = c;
+      ++cell_start_[c + 1];
+    }
+    for (std::size_t c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
+    {
+      cell_fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+      for (int i = 0; i < n; ++i) cell_elements_[std::size_t(cell_fill_[cell_of_[std::size_t(i)]]++)] = i;
+    }
+    for (int i = 0; i < n; ++i) {
+      const auto& p = x[std::size_t(i)];
+      const std::int64_t c[3] = {coord(p, 0), coord(p, 1), coord(p, 2)};
+      for (std::int64_t dz = -1; dz <= 1; ++dz)
+        for (std::int64_t dy = -1; dy <= 1; ++dy)
+          for (std::int64_t dx = -1; dx <= 1; ++dx) {
+            const std::int64_t cx = c[0] + dx, cy = c[1] + dy, cz = c[2] + dz;
+            if (cx < 0 || cy < 0 || cz < 0 || cx >= dim[0] || cy >= dim[1] || cz >= dim[2]) continue;
+            const std::size_t k = std::size_t(cx + dim[0] * (cy + dim[1] * cz));
+            for (int s = cell_start_[k]; s < cell_start_[k + 1]; ++s) {
+              const int j = cell_elements_[std::size_t(s)];
+              if (j <= i) continue;
+              const T reach = radius_[std::size_t(i)] + radius_[std::size_t(j)] + skin_;
+              if ((x[std::size_t(j)] - p).squaredNorm() < reach * reach && !bonded(i, j)) pairs_.emplace_back(i, j);
+            }
+          }
+    }
+    std::sort(pairs_.begin(), pairs_.end());
+    // Per element, its pair ends in increasing pair order: the gather's fixed order.
+    std::fill(end_offset_.begin(), end_offset_.end(), 0);
+    for (const auto& pr : pairs_) ++end_offset_[std::size_t(pr.first) + 1], ++end_offset_[std::size_t(pr.second) + 1];
+    for (int i = 0; i < n; ++i) end_offset_[std::size_t(i) + 1] += end_offset_[std::size_t(i)];
+    ends_.resize(2 * pairs_.size());
+    cell_fill_.assign(end_offset_.begin(), end_offset_.end() - 1);
+    for (std::size_t k = 0; k < pairs_.size(); ++k) {
+      ends_[std::size_t(cell_fill_[std::size_t(pairs_[k].first)]++)] = int(2 * k);
+      ends_[std::size_t(cell_fill_[std::size_t(pairs_[k].second)]++)] = int(2 * k + 1);
+    }
+    force_.resize(pairs_.size());
+    active_.resize(pairs_.size());
+  }
+
+  /// Every listed pair's force on its element j (element i gets minus it).
+  void compute(const std::vector<vec>& x, int parallel_threshold) {
+    const int np = int(pairs_.size());
+#pragma omp parallel for schedule(static) if (np >= parallel_threshold)
+    for (int k = 0; k < np; ++k) {
+      const int i = pairs_[std::size_t(k)].first, j = pairs_[std::size_t(k)].second;
+      const vec d = x[std::size_t(j)] - x[std::size_t(i)];
+      const T sum = radius_[std::size_t(i)] + radius_[std::size_t(j)];
+      const T dist2 = d.squaredNorm();
+      const bool on = dist2 < sum * sum;
+      active_[std::size_t(k)] = on;
+      if (on) {
+        const T dist = std::sqrt(dist2);
+        force_[std::size_t(k)] = (k_factor_ * sum * (sum - dist) / dist) * d;
+      }
+    }
+  }
+
+  /// Adds to f[i] the sum of element i's pair forces in overlap, in its fixed
+  /// order.  Returns false if one of the sums is not finite.
+  bool add_forces(std::vector<vec>& f, int parallel_threshold) const {
+    const int n = element_count();
+    bool finite = true;
+#pragma omp parallel for schedule(static) reduction(&& : finite) if (n >= parallel_threshold)
+    for (int i = 0; i < n; ++i) {
+      vec F = vec::Zero();
+      bool any = false;
+      for (int s = end_offset_[std::size_t(i)]; s < end_offset_[std::size_t(i) + 1]; ++s) {
+        const int e = ends_[std::size_t(s)], k = e >> 1;
+        if (!active_[std::size_t(k)]) continue;
+        any = true;
+        if (e & 1) F += force_[std::size_t(k)];
+        else F -= force_[std::size_t(k)];
+      }
+      if (any) {
+        f[std::size_t(i)] += F;
+        finite = finite && F.allFinite();
+      }
+    }
+    return finite;
+  }
+
+  /// The overlap of pair k at the positions x (<= 0: no contact).
+  T overlap(const std::vector<vec>& x, std::size_t k) const {
+    const int i = pairs_[k].first, j = pairs_[k].second;
+    return radius_[std::size_t(i)] + radius_[std::size_t(j)] - (x[std::size_t(j)] - x[std::size_t(i)]).norm();
+  }
+  /// The energy the springs store at x: sum of k_n delta^2 / 2.
+  double energy(const std::vector<vec>& x) const {
+    double e = 0;
+    for (std::size_t k = 0; k < pairs_.size(); ++k) {
+      const T delta = overlap(x, k);
+      if (delta > T(0)) e += 0.5 * double(stiffness(pairs_[k].first, pairs_[k].second)) * double(delta) * double(delta);
+    }
+    return e;
+  }
+  contact_stats stats(const std::vector<vec>& x) const {
+    contact_stats s;
+    for (std::size_t k = 0; k < pairs_.size(); ++k) {
+      const T delta = overlap(x, k);
+      if (delta > T(0)) ++s.count, s.largest_overlap = std::max(s.largest_overlap, double(delta) / r_mean_);
+    }
+    return s;
+  }
+
+private:
+  std::vector<T> radius_;
+  T skin_{0}, k_factor_{0}, r_max_{0};
+  double r_mean_ = 0;
+  std::vector<int> bond_offset_, bond_j_;  ///< per element i, its bonded j > i, sorted
+  std::vector<vec> reference_;             ///< positions at the last build
+  std::vector<std::size_t> cell_of_;
+  std::vector<int> cell_start_, cell_elements_, cell_fill_;
+  std::vector<std::pair<int, int>> pairs_;
+  std::vector<int> end_offset_, ends_;  ///< per element, 2 k + (element is j) of its pairs k
+  std::vector<vec> force_;              ///< pair k's force on its j
+  std::vector<unsigned char> active_;   ///< pair k in overlap
+  long rebuilds_ = 0;
+  bool built_ = false;
+};
+
+}  // namespace lattice
+}  // namespace dbm
