@@ -30,6 +30,7 @@
 #include <dbm/beam_update.hpp>
 #include <dbm/error.hpp>
 #include <dbm/lattice/checkpoint.hpp>
+#include <dbm/lattice/contact.hpp>
 #include <dbm/lattice/time_step.hpp>
 
 #include <Eigen/Geometry>
@@ -41,6 +42,7 @@
 #include <functional>
 #include <sstream>
 #include <limits>
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -97,6 +99,8 @@ struct energies {
   double dissipated_mode_I = 0, dissipated_mode_II = 0;
   /// Dissipated by the faces' Coulomb friction (effect::friction), not by damage.
   double friction = 0;
+  /// Stored by the contacts of unbonded elements (integrator::enable_contacts).
+  double contact = 0;
   /// With integrator::set_dissipation_split(true) (split true): dissipated again,
   /// by what was released (axial; bending and shear; torsion) and by eq 12's
   /// weights (the mode I* and II* terms of G~_f at the mixity of each beam's
@@ -108,7 +112,9 @@ struct energies {
     double eq12_mode_I = 0, eq12_mode_II = 0;         ///< by eq 12's weights
     double total() const { return axial + bending_shear + torsion; }
   } dissipation_split;
-  double balance() const { return kinetic + elastic + dissipated + friction + damping - external_work - initial; }
+  double balance() const {
+    return kinetic + elastic + contact + dissipated + friction + damping - external_work - initial;
+  }
   /// |balance()| over the energy supplied so far (external work plus the
   /// initial energy), 0 before any: the measure every example reports (its
   /// largest value over a run; a run above 2% broke its balance).
@@ -126,6 +132,14 @@ inline bool balance_holds(double max_energy_error) { return max_energy_error <= 
 
 template <class T>
 using vec3 = Eigen::Matrix<T, 3, 1>;
+
+namespace detail {
+/// Whether a specimen type has element radii (contacts need them).
+template <class S, class = void>
+struct has_radius : std::false_type {};
+template <class S>
+struct has_radius<S, std::void_t<decltype(double(std::declval<const S&>().radius[0]))>> : std::true_type {};
+}  // namespace detail
 
 /// The lattice and its integrator.  Model: the compile-time effects
 /// (dbm::model<Effects, Rule>; effect::damping and effect::planar act here).
@@ -160,6 +174,9 @@ public:
       throw parameter_error("mass/inertia size", double(s.mass.size()),
                             "== number of elements (" + std::to_string(n) + ")");
     dbm::detail::require_open_interval("dt_ratio", dt_ratio, 0.0, 1.0);
+    dt_ratio_ = dt_ratio;
+    E0_ = m.E0;
+    nu_ = m.nu;
     require_friction_coefficient(m.friction);
     if (m.friction != 0.0 && !Model::friction)
       throw parameter_error("friction coefficient mu", m.friction,
@@ -184,6 +201,9 @@ public:
       inv_mass_[i] = T(1) / mass_[i];
       inv_inertia_[i] = T(1) / inertia_[i];
     }
+    if constexpr (detail::has_radius<Specimen>::value)
+      if (s.radius.size() == s.position.size())
+        for (int i = 0; i < n; ++i) radius_.push_back(T(s.radius[i]));
     const auto params = make_damage_parameters(B(m.damage.G_f_I), B(m.damage.eps_e_I),
                                                B(m.damage.alpha));
     beams_.reserve(s.beams.size());
@@ -291,6 +311,63 @@ public:
     if (!(c >= 0.0 && c < 1.0)) throw parameter_error("damping", c, "[0, 1)");
     damping_ = T(c);
   }
+
+  // ---- contacts of unbonded elements (docs/model.md section 8.7) -------------------
+
+  /// Switches on the frictionless contact of elements that share no beam
+  /// (contact.hpp): a Verlet list over a cell grid, k_n = E_mu pi r_c^2 /
+  /// (r_i + r_j).  Before the first step only (it changes dt: each element's
+  /// translation rows of the time step's bound get o.neighbours contacts at
+  /// the stiffest partner and the lightest mass, k_n / m_i + k_n / sqrt(m_i
+  /// m_min) each, and dt = dt_ratio x the new dt_crit).  Needs the element
+  /// radii (a specimen with `radius`).  Off, the step does not touch them.
+  void enable_contacts(const contact_options& o = {}) {
+    if (steps_ != 0) throw parameter_error("contacts enabled at step", double(steps_), "0 (before the first step)");
+    if (radius_.size() != position_.size())
+      throw parameter_error("element radii", double(radius_.size()),
+                            "one per element (contacts need the specimen's radius)");
+    dbm::detail::require_positive("contact skin", o.skin);
+    if (o.neighbours < 0) throw parameter_error("contact neighbours", double(o.neighbours), ">= 0");
+    if (!std::isfinite(o.r_mu)) throw parameter_error("contact r_mu", o.r_mu, "finite");
+    double r_mu = o.r_mu, r_mean = 0;
+    for (T r : radius_) r_mean += double(r) / double(radius_.size());
+    if (!(r_mu > 0)) {
+      r_mu = 0;
+      for (const auto& b : beams_)
+        r_mu += double(b.bond.props.radius) / (0.5 * (double(radius_[b.bond.i]) + double(radius_[b.bond.j])));
+      r_mu /= double(beams_.size());
+    }
+    const double k_factor = contact_stiffness_factor(E0_, r_mu);
+    std::vector<std::pair<int, int>> bonds;
+    bonds.reserve(beams_.size());
+    for (const auto& b : beams_) bonds.emplace_back(b.bond.i, b.bond.j);
+    // The initial energy loses the old contacts' springs, gains the new ones'.
+    const double before = contacts_ ? contacts_->energy(position_) : 0.0;
+    contacts_ = std::make_unique<contact_list<T>>(radius_, bonds, T(o.skin * r_mean), T(k_factor));
+    contact_r_mu_ = r_mu;
+    double r_max = 0, m_min = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < element_count(); ++i)
+      r_max = std::max(r_max, double(radius_[i])), m_min = std::min(m_min, double(mass_[i]));
+    std::vector<double> rows(position_.size());
+    for (int i = 0; i < element_count(); ++i) {
+      const double k = k_factor * (double(radius_[i]) + r_max), m = double(mass_[i]);
+      rows[i] = o.neighbours * (k / m + k / std::sqrt(m * m_min));
+    }
+    dt_crit_ = T(critical_time_step(beams_, mass_, inertia_, E0_, nu_, Model::closure, rows));
+    dt_ = T(dt_ratio_) * dt_crit_;
+    // force_ holds the beams' gather of the current positions: add the contacts.
+    contact_phase();
+    initial_energy_ += contacts_->energy(position_) - before;
+  }
+  bool contacts_enabled() const { return bool(contacts_); }
+  /// The contact list (null when off): its pairs, rebuild count, stiffness.
+  const contact_list<T>* contacts() const { return contacts_.get(); }
+  /// The contacts' r_mu (contact_options::r_mu, or the beams' own).
+  double contact_r_mu() const { return contact_r_mu_; }
+  /// The pairs in overlap now (0 when off).
+  int contact_count() const { return contacts_ ? contacts_->stats(position_).count : 0; }
+  /// The largest overlap now over the mean element radius (0 when off or none).
+  double largest_contact_overlap() const { return contacts_ ? contacts_->stats(position_).largest_overlap : 0.0; }
 
   // ---- time stepping --------------------------------------------------------------
 
@@ -434,6 +511,9 @@ public:
       set_kernel_state(beams_[k], st);
     }
     beams_stale_ = false;
+    // The contact list is derived state: built anew at the restored positions
+    // (the forces count only the pairs in overlap, so the bits do not depend on it).
+    if (contacts_) contacts_->rebuild(position_);
     if (split_.on) omd_before_.assign(arrays_.one_minus_D.begin(), arrays_.one_minus_D.end());
     for (auto& g : groups_) {
       r.raw(g.current.data(), sizeof g.current);
@@ -500,6 +580,7 @@ public:
     e.dissipated_mode_I = dis_I;
     e.dissipated_mode_II = dis_II;
     e.friction = fric;
+    e.contact = contacts_ ? contacts_->energy(position_) : 0.0;
     e.dissipation_split = split_;
     e.damping = damping_work_;
     e.external_work = external_work_;
@@ -802,6 +883,22 @@ private:
     if constexpr (Model::damage)
       if (split_.on) book_dissipation_split();
     gather_phase();
+    if (contacts_) contact_phase();
+  }
+
+  /// The contacts of unbonded elements, added to the beams' gather.
+  void contact_phase() {
+    contacts_->update(position_, parallel_threshold_);
+    contacts_->compute(position_, parallel_threshold_);
+    if (!contacts_->add_forces(force_, parallel_threshold_)) {
+      int e = 0;
+      while (e + 1 < element_count() && force_[e].allFinite()) ++e;
+      std::ostringstream os;
+      os.precision(17);
+      os << "dbm: non-finite contact force at step " << steps_ + 1 << " (time " << time_ << "): element " << e
+         << " (position " << position_[e].transpose() << ")";
+      throw numerical_error(os.str(), steps_ + 1, e, -1);
+    }
   }
 
   /// The split of this step's dissipation (set_dissipation_split): the kernel
@@ -910,6 +1007,9 @@ private:
   checkpoint_writer checkpoint_extension_;
   int parallel_threshold_ = 2048;
   int raised_beams_ = 0;
+  double dt_ratio_ = 0.1, E0_ = 0, nu_ = 0, contact_r_mu_ = 0;
+  std::vector<T> radius_;                            ///< element radii, when the specimen has them
+  std::unique_ptr<contact_list<T>> contacts_;        ///< null: contacts off
   energies::split split_;        ///< set_dissipation_split's booking
   std::vector<B> omd_before_;     ///< 1 - D before the beam loop, while the split is on
 };
