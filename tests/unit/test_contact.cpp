@@ -162,8 +162,26 @@ TEST_CASE("contact: bonded pairs never in the list, every unbonded pair within r
           bad.skin = 0;
           lat.enable_contacts(bad);
         }) == "contact skin");
+  // Enabled twice: the second replaces the first (the forces are not added twice).
+  const auto f_before = lat.forces();
+  lat.enable_contacts(o);
+  CHECK(lat.forces() == f_before);
   lat.step();
   CHECK(dbm_test::rejected([&] { lat.enable_contacts(); }) == "contacts enabled at step");
+  // Contacts need the elements' radii.
+  struct no_radii {
+    std::vector<Eigen::Vector3d> position;
+    std::vector<double> mass, inertia;
+    std::vector<dbm_test::grid_lattice::site> beams;
+  } bare{g.position, g.mass, g.inertia, g.beams};
+  lt::integrator<double> without(bare, concrete());
+  CHECK(dbm_test::rejected([&] { without.enable_contacts(); }) == "element radii");
+  // Mixed precision: the contacts in the elements' scalar.
+  lt::integrator<double, dbm::model<>, float> mixed(g, concrete());
+  const double dt = double(mixed.dt());
+  mixed.enable_contacts(o);
+  CHECK(double(mixed.dt()) < dt);
+  CHECK(mixed.contacts()->pairs() == pairs);
 }
 
 TEST_CASE("contact: the list is rebuilt when an element crosses half the skin, not before") {
@@ -288,6 +306,7 @@ struct compression_run {
          worst_balance = 0;
   int most_contacts = 0;
   long steps = 0;
+  double dt_crit = 0;
 };
 
 // Shortened at `speed` to final_strain, well past the peak (the softening
@@ -317,6 +336,7 @@ compression_run run_compression(bool contacts, double speed, double final_strain
     if (strain > final_strain) break;
   }
   r.steps = lat.steps();
+  r.dt_crit = double(lat.dt_crit());
   return r;
 }
 
@@ -331,7 +351,8 @@ TEST_CASE("contact: a packed cylinder compressed past its peak: no interpenetrat
           << off.steps << " steps, unbonded overlap " << off.overlap << " mean radius; with contacts peak " << on.peak
           << " Pa, 0.3 at " << on.softened_at << ", " << on.steps << " steps, unbonded overlap " << on.overlap
           << " (largest reported " << on.reported_overlap << "), up to " << on.most_contacts
-          << " contacts, balance error " << on.worst_balance << " at most (without: " << off.worst_balance << ")");
+          << " contacts, balance error " << on.worst_balance << " at most (without: " << off.worst_balance
+          << "); dt_crit " << off.dt_crit << " s without, " << on.dt_crit << " s with contacts");
   CHECK(off.softened_at > 0);  // past the peak, through the softening
   CHECK(on.softened_at > 0);
   CHECK(on.most_contacts > 0);

@@ -355,7 +355,9 @@ public:
     }
     dt_crit_ = T(critical_time_step(beams_, mass_, inertia_, E0_, nu_, Model::closure, rows));
     dt_ = T(dt_ratio_) * dt_crit_;
-    // force_ holds the beams' gather of the current positions: add the contacts.
+    // The beams' gather again from their last loads (a call before may have
+    // added other contacts), then the contacts.
+    gather_phase();
     contact_phase();
     initial_energy_ += contacts_->energy(position_) - before;
   }
