@@ -9,7 +9,8 @@
 //   convergence [--sizes N,N,...] [--seeds K] [cylinder options] [common options]
 //
 // --elements N runs the single size N; --seed S is the first seed.  Exit status
-// 0 when every run failed completely, 2 otherwise.
+// 0 when every run ran (all_failed in summary.json says whether each failed
+// completely), 1 on an error.
 #include "common/cylinder_cli.hpp"
 
 #include <algorithm>
@@ -90,7 +91,7 @@ int main(int argc, char** argv) {
     sum.set("eps_e_I", o.eps_e).set("alpha", o.alpha).set("sizes", per_size).set("all_failed", all_failed);
     sum.set("energy_balance_holds", all_balanced);
     std::printf("wrote %s/convergence.csv and %s\n", opt.out.c_str(), sum.write(opt.out).c_str());
-    return all_failed ? 0 : 2;
+    return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "convergence: %s\n", e.what());
     return 1;

@@ -12,8 +12,8 @@
 // (peak_compressive_stress_Pa, and with --tensile-peak the compression/tension
 // ratio), the damage of every beam at four instants past the peak
 // (DIR/damage_<k>.csv, DIR/vtk/damage_<k>_*.vtp).  The run ends when |stress|
-// has fallen to --end-at of the peak past the peak (exit 0), or
-// at --max-strain (exit 2).  With --checkpoint-every K the state every K steps
+// has fallen to --end-at of the peak past the peak, or at --max-strain
+// (summary.json's stop_reason); exit status 0 when the scene ran, 1 on an error.  With --checkpoint-every K the state every K steps
 // in DIR/checkpoint.bin, from which --restart DIR/checkpoint.bin continues the
 // run (docs/robustness.md, "Restart").
 #include "common/cylinder_cli.hpp"
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
       std::printf("compression / tension = %.3g\n", r.peak_compressive_stress / tensile_peak);
     }
     std::printf("wrote %s/stress_strain.csv and %s\n", opt.out.c_str(), sum.write(opt.out).c_str());
-    return r.completed ? 0 : 2;
+    return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cylinder_compression: %s\n", e.what());
     return 1;

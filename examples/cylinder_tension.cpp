@@ -21,8 +21,8 @@
 // DIR/damage_<k>.csv and DIR/vtk/damage_<k>_*.vtp), and with --vtk-every K a VTK
 // series DIR/vtk/lattice_*.vtp with .pvd collections; with --checkpoint-every K
 // the state every K steps in DIR/checkpoint.bin, from which --restart
-// DIR/checkpoint.bin continues the run (docs/robustness.md, "Restart").  Exit status 0 after complete
-// failure, 2 if --max-strain came first, 1 on an error.
+// DIR/checkpoint.bin continues the run (docs/robustness.md, "Restart").  Exit status 0 when the
+// scene ran, whatever its outcome (summary.json's failed and stop_reason say it), 1 on an error.
 #include "common/cylinder_cli.hpp"
 
 #include <cstdio>
@@ -67,7 +67,7 @@ int run(const dbm::examples::common_options& opt, dbm::examples::cylinder_test_o
   sum.set("failed", r.completed).set("damping", o.damping).set("effects", effects);
   sum.set("precision", std::is_same_v<T, B> ? (sizeof(T) == 4 ? "float" : "double") : "mixed");
   std::printf("wrote %s/stress_strain.csv and %s\n", opt.out.c_str(), sum.write(opt.out).c_str());
-  return r.completed ? 0 : 2;
+  return 0;
 }
 
 }  // namespace

@@ -12,7 +12,9 @@
 // promise_break,W_dissipated,W_kernel,broke) and DIR/summary.json.  The
 // common options --seed, --elements, --threads and --vtk-every are accepted and
 // have no effect (one beam, no randomness): the summary lists them as unused.
-// scripts/plot_single_beam.py turns the CSV into single_beam.png.
+// scripts/plot_single_beam.py turns the CSV into single_beam.png.  Exit status 0
+// when the check ran (all_broke in summary.json says whether every beam broke), 1
+// on an error.
 #include <dbm/verify/single_beam.hpp>
 
 #include "common/example_cli.hpp"
@@ -164,5 +166,5 @@ int main(int argc, char** argv) {
               worst_vs_predicted, worst_kernel, all_broke ? "yes" : "NO");
   std::printf("wrote %s, %s and %s/summary.json (%.2f s)\n", csv_path.c_str(), paths_path.c_str(),
               out_dir.c_str(), wall);
-  return all_broke ? 0 : 1;
+  return 0;
 }

@@ -18,7 +18,8 @@
 // unloading, compressive reloading; least-squares slopes, Pa), their ratios,
 // the residual strain where the unloading reaches zero stress, and the energy
 // friction dissipated.
-// Exit status 0 when every case reached its compressive target or -max_strain, 2 otherwise.
+// Exit status 0 when the cases ran (summary.json's completed and each case's
+// stop_reason say how they ended), 1 on an error.
 #include "common/cylinder_cli.hpp"
 
 #include <cstdio>
@@ -63,6 +64,7 @@ nlohmann::json run_case(const ex::common_options& opt, const ex::cylinder_test_o
           {"energy_balance_holds", r.balance_holds()},
           {"fit_points", {r.E_initial.points, r.E_unloading.points, r.E_compression.points}},
           {"completed", r.completed},
+          {"stop_reason", to_string(r.stopped)},
           {"steps", r.steps},
           {"run_wall_s", r.wall_s}};
 }
@@ -113,7 +115,7 @@ int main(int argc, char** argv) {
     sum.set("compress_to", o.compress_to).set("cases", cases).set("completed", completed);
     if (friction > 0) sum.set("friction_mu", friction);
     std::printf("wrote %s\n", sum.write(opt.out).c_str());
-    return completed ? 0 : 2;
+    return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tension_compression: %s\n", e.what());
     return 1;

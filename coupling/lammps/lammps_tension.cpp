@@ -13,8 +13,8 @@
 // strain (or at --max-strain).  Rank 0 writes DIR/stress_strain.csv,
 // DIR/summary.json and DIR/final_state.bin (per element x, v, omega, q, then per
 // beam 1 - D, broken, dissipated I*, II*: raw doubles, for bit comparisons),
-// and LAMMPS's log to DIR/log.lammps.  Exit status 0 after complete failure, 2
-// if --max-strain came first, 1 on an error.
+// and LAMMPS's log to DIR/log.lammps.  Exit status 0 when the run ended, failed
+// or not (summary.json's failed and stop_reason say which), 1 on an error.
 #include "dbm_lammps.hpp"
 
 #include <dbm/lattice.hpp>
@@ -136,7 +136,8 @@ void write_final_state(const std::string& path, const std::vector<double>& eleme
 nlohmann::json common_summary(const settings& st, const problem& p, long steps, const curve& c) {
   return {{"elements", p.s.element_count()}, {"beams", p.s.beam_count()}, {"steps", steps},
           {"seed", st.seed}, {"speed_m_s", st.speed}, {"drift_m_s", st.drift}, {"peak_stress_Pa", c.peak},
-          {"peak_strain", c.peak_strain}, {"Gf_J_m2", c.work_per_area}, {"failed", c.failed}};
+          {"peak_strain", c.peak_strain}, {"Gf_J_m2", c.work_per_area}, {"failed", c.failed},
+          {"stop_reason", c.failed ? "complete_failure" : "max_strain"}};
 }
 
 void write_summary(const std::string& dir, const nlohmann::json& j) {

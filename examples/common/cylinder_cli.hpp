@@ -163,7 +163,8 @@ inline void set_cylinder_summary(summary& sum, const cylinder_test_options& o, c
   sum.set("peak_extensometer_strain", r.peak_extensometer_strain).set("protected_ends_m", o.protected_ends);
   sum.set("peak_compressive_stress_Pa", r.peak_compressive_stress)
       .set("peak_compressive_strain", r.peak_compressive_strain);
-  sum.set("Gf_J_m2", r.Gf).set("completed", r.completed).set("max_energy_error", r.max_energy_error);
+  sum.set("Gf_J_m2", r.Gf).set("completed", r.completed).set("stop_reason", to_string(r.stopped));
+  sum.set("max_energy_error", r.max_energy_error);
   sum.set("energy_balance_holds", report_energy_balance(r.max_energy_error));
   sum.set("run_wall_s", r.wall_s);
   if (o.friction > 0) {

@@ -17,7 +17,7 @@ set +e
 "$program" "${run[@]}" --out "$work/whole" >"$work/whole.log" 2>&1
 whole_rc=$?
 set -e
-[ "$whole_rc" -eq 0 ] || [ "$whole_rc" -eq 2 ] || fail "the uninterrupted run failed ($whole_rc): $(cat "$work/whole.log")"
+[ "$whole_rc" -eq 0 ] || fail "the uninterrupted run failed ($whole_rc): $(cat "$work/whole.log")"
 
 # 2. The same run with checkpoints, killed once a third of its curve is written
 #    (past the peak) and a checkpoint exists.

@@ -58,6 +58,24 @@ enum class loading_program {
   compression,               ///< monotonic shortening past the peak (Fig. 16)
   tension_unload_compression ///< tension past the peak, then reversed into compression (Fig. 13)
 };
+/// Why a run ended: its program's own end, or a limit that came first.
+enum class stop_reason {
+  complete_failure,    ///< tension: the stress below failure_fraction of the peak past twice its strain
+  softening_reached,   ///< compression: |stress| down to compression_end_fraction of the peak
+  compressive_target,  ///< tension-unload-compression: -compress_to x the tensile peak reached
+  max_strain,          ///< |strain| reached max_strain first
+  max_steps            ///< the step budget of the travel to max_strain ran out first
+};
+inline const char* to_string(stop_reason r) {
+  switch (r) {
+    case stop_reason::complete_failure: return "complete_failure";
+    case stop_reason::softening_reached: return "softening_reached";
+    case stop_reason::compressive_target: return "compressive_target";
+    case stop_reason::max_strain: return "max_strain";
+    default: return "max_steps";
+  }
+}
+
 inline const char* to_string(loading_program p) {
   switch (p) {
     case loading_program::tension: return "tension";
@@ -179,6 +197,7 @@ struct cylinder_test_result {
   /// tension: complete failure reached; compression: the softening end reached;
   /// tension-unload-compression: the compressive target or -max_strain reached.
   bool completed = false;
+  stop_reason stopped = stop_reason::max_steps;  ///< why the run ended
   double reversal_strain = 0, reversal_stress = 0;
   slope_fit E_initial, E_unloading, E_compression;  ///< Fig. 13 stiffnesses (Pa)
   /// Largest energy-balance error over the run's samples
@@ -556,10 +575,12 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
     if (o.program == loading_program::tension && p.strain > 2 * r.peak_strain &&
         p.stress < o.failure_fraction * r.peak_stress) {
       r.completed = true;
+      r.stopped = stop_reason::complete_failure;
       break;
     }
     if (compression && e_now > peak_strain && s_now < o.compression_end_fraction * peak) {
       r.completed = true;
+      r.stopped = stop_reason::softening_reached;
       break;
     }
     if (o.program == loading_program::tension_unload_compression) {
@@ -571,6 +592,7 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
         *t_reversal = lat.time();
       } else if (leg == 1 && -p.stress >= o.compress_to * r.peak_stress) {
         r.completed = true;
+        r.stopped = stop_reason::compressive_target;
         break;
       }
     }
@@ -578,6 +600,7 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
       // Without closure a cracked specimen may never reach the compressive target:
       // the compressive leg is complete at -max_strain too.
       r.completed = leg == 1;
+      r.stopped = stop_reason::max_strain;
       break;
     }
   }
