@@ -5,6 +5,7 @@ only their own block.  Standard library only; run by ctest (tests/CMakeLists.txt
 as  python3 tests/scripts/test_scripts.py SCRIPTS_DIR."""
 
 import ast
+import json
 import os
 import sys
 import tempfile
@@ -15,6 +16,7 @@ SCRIPTS = Path(sys.argv.pop(1) if len(sys.argv) > 1 else Path(__file__).resolve(
 sys.dont_write_bytecode = True  # nothing written into the source tree
 sys.path.insert(0, str(SCRIPTS))
 import benchlib  # noqa: E402
+import summarize_results  # noqa: E402
 
 
 class Scripts(unittest.TestCase):
@@ -81,6 +83,67 @@ class Reductions(unittest.TestCase):
         self.assertEqual(r.median["BM_a"]["real_time"], 2000.0)  # us -> ns; aggregates ignored
         self.assertAlmostEqual(r.spread["BM_a"]["ns_per_beam"], 2.0 / 11.0)
         self.assertEqual(r.repetitions("BM_a"), 3)
+
+
+class MainJobSummary(unittest.TestCase):
+    """summarize_results.py: the verdicts follow the runs' numbers, and a missing run is said."""
+
+    def setUp(self):
+        self.dir = tempfile.TemporaryDirectory()
+        self.root = Path(self.dir.name)
+
+    def tearDown(self):
+        self.dir.cleanup()
+
+    def write(self, case, **summary):
+        (self.root / case).mkdir()
+        (self.root / case / "summary.json").write_text(json.dumps(summary))
+
+    def tension(self, peak, gf, failed):
+        self.write("cylinder_tension", elements=5700, speed_m_s=1.6e-3, peak_stress_Pa=peak, Gf_J_m2=gf,
+                   G_f_I_J_m2=50.0, failed=failed, stop_reason="complete_failure" if failed else "max_strain",
+                   max_energy_error=0.003, lattice="packed_spheres")
+
+    def verdicts(self):
+        return {(r[0], r[1]): r[4] for r in summarize_results.table(str(self.root))}
+
+    def test_tension_at_the_papers_values_agrees(self):
+        self.tension(4.0e6, 50.0, True)
+        v = self.verdicts()
+        self.assertEqual(v[("tension", "peak stress")], "agrees")
+        self.assertEqual(v[("tension", "G_f (area under the curve)")], "agrees")
+        self.assertEqual(v[("tension", "fails completely")], "agrees")
+
+    def test_four_times_the_energy_and_no_failure_do_not(self):
+        self.tension(4.0e6, 214.0, False)
+        v = self.verdicts()
+        self.assertEqual(v[("tension", "G_f (area under the curve)")], "does not")
+        self.assertEqual(v[("tension", "fails completely")], "does not")
+
+    def test_missing_runs_are_listed_as_not_run(self):
+        rows = summarize_results.table(str(self.root))
+        self.assertEqual({r[0] for r in rows if r[2] == "not run"},
+                         {c for c, _ in summarize_results.CASES})
+
+    def test_a_broken_balance_is_flagged(self):
+        self.tension(4.0e6, 50.0, True)
+        s = json.loads((self.root / "cylinder_tension" / "summary.json").read_text())
+        s["max_energy_error"] = 0.05
+        (self.root / "cylinder_tension" / "summary.json").write_text(json.dumps(s))
+        rows = [r for r in summarize_results.table(str(self.root)) if r[0] == "tension"]
+        self.assertTrue(all(r[5].endswith("BROKEN") for r in rows))
+
+    def test_small_convergence_sizes_are_not_compared(self):
+        size = {"elements": 600, "seeds": 2, "peak_stress_Pa": {"mean": 3.9e6, "std": 1e5},
+                "Gf_J_m2": {"mean": 60.0}, "max_energy_error": 0.001}
+        self.write("convergence", sizes=[size], all_failed=True)
+        v = self.verdicts()
+        self.assertEqual(v[("convergence", "peak and G_f at 600 elements (2 seeds)")], "not comparable at this size")
+
+    def test_it_writes_summary_md(self):
+        self.tension(4.0e6, 50.0, True)
+        summarize_results.main(["summarize_results.py", str(self.root)])
+        self.assertIn("| tension | peak stress |", (self.root / "summary.md").read_text())
 
 
 if __name__ == "__main__":
