@@ -321,6 +321,7 @@ public:
   /// the stiffest partner and the lightest mass, k_n / m_i + k_n / sqrt(m_i
   /// m_min) each, and dt = dt_ratio x the new dt_crit).  Needs the element
   /// radii (a specimen with `radius`).  Off, the step does not touch them.
+  /// A restart enables them on the new integrator, then calls load_checkpoint.
   void enable_contacts(const contact_options& o = {}) {
     if (steps_ != 0) throw parameter_error("contacts enabled at step", double(steps_), "0 (before the first step)");
     if (radius_.size() != position_.size())
