@@ -28,8 +28,10 @@ namespace checkpoint {
 /// Format version this build writes and reads.  2: the beam state is the
 /// kernel's field list (beam_kernel.hpp), in its order; 3: that list holds the
 /// default closure's onset state; 4: the dissipation split's booking, and the
-/// caller's part (integrator::set_checkpoint's extension) after the lattice's.
-inline constexpr std::uint32_t version = 4;
+/// caller's part (integrator::set_checkpoint's extension) after the lattice's;
+/// 5: the energies hold the contacts' (the cylinder harness's curve points with
+/// them, and the unbonded pairs' overlaps).
+inline constexpr std::uint32_t version = 5;
 inline constexpr char magic[8] = {'D', 'B', 'M', 'C', 'K', 'P', 'T', '\0'};
 
 /// FNV-1a, 64 bits.

@@ -114,7 +114,7 @@ public:
 
   /// Rebuilds the list if an element moved more than half the skin since the
   /// last build (or there was none); true if it did.
-  bool update(const std::vector<vec>& x, int parallel_threshold) {
+  bool update(const std::vector<vec>& x, [[maybe_unused]] int parallel_threshold) {
     if (!built_) {
       rebuild(x);
       return true;
@@ -200,7 +200,7 @@ public:
   }
 
   /// Every listed pair's force on its element j (element i gets minus it).
-  void compute(const std::vector<vec>& x, int parallel_threshold) {
+  void compute(const std::vector<vec>& x, [[maybe_unused]] int parallel_threshold) {
     const int np = int(pairs_.size());
 #pragma omp parallel for schedule(static) if (np >= parallel_threshold)
     for (int k = 0; k < np; ++k) {
@@ -219,7 +219,7 @@ public:
 
   /// Adds to f[i] the sum of element i's pair forces in overlap, in its fixed
   /// order.  Returns false if one of the sums is not finite.
-  bool add_forces(std::vector<vec>& f, int parallel_threshold) const {
+  bool add_forces(std::vector<vec>& f, [[maybe_unused]] int parallel_threshold) const {
     const int n = element_count();
     bool finite = true;
 #pragma omp parallel for schedule(static) reduction(&& : finite) if (n >= parallel_threshold)

@@ -139,6 +139,11 @@ struct cylinder_test_options {
   /// length (m) beyond; 0 (default): F_D = 1 everywhere.  Needs a Model with
   /// effect::damage_factor.
   double protected_ends = 0;
+  /// Contact between elements that share no beam (integrator::enable_contacts,
+  /// docs/model.md section 8.7).  Off, the overlaps of such pairs are still
+  /// measured at every curve point (curve_point::contacts, contact_overlap).
+  bool contacts = false;
+  lattice::contact_options contact{};
   /// Book the dissipation split by what was released and by eq 12's weights
   /// (integrator::set_dissipation_split; in every curve point's energies).
   bool dissipation_split = false;
@@ -166,6 +171,10 @@ struct curve_point {
   /// integrator::elastic_block_share at this point (-1: not asked for,
   /// cylinder_test_options::elastic_block_fraction = 0).
   double elastic_block_share = -1;
+  /// Pairs of elements sharing no beam that overlap, and the largest overlap
+  /// over the mean element radius (with or without contacts).
+  int contacts = 0;
+  double contact_overlap = 0;
   lattice::energies energy;
 };
 
@@ -211,6 +220,11 @@ struct cylinder_test_result {
   /// origin; a residual strain is what friction locks in (docs/model.md 7.1).
   double residual_strain = std::numeric_limits<double>::quiet_NaN();
   long restart_step = -1;  ///< the checkpoint's step this run continued from (-1: from rest)
+  /// The largest overlap of an unbonded pair over the run, in mean element
+  /// radii, and the overlapping pairs at the first leg's peak.
+  double largest_contact_overlap = 0;
+  int contacts_at_peak = 0;
+  double contact_overlap_at_peak = 0;
   bool balance_holds() const { return lattice::balance_holds(max_energy_error); }
   std::vector<curve_point> curve;
   std::vector<damage_snapshot> snapshots;
@@ -302,6 +316,8 @@ std::string run_identity(const cylinder_test_options& o) {
   add("compression_end_fraction", o.compression_end_fraction), add("unload_fraction", o.unload_fraction);
   add("compress_to", o.compress_to), add("reversal_ramp_s", o.reversal_ramp_s);
   add("protected_ends", o.protected_ends), add("dissipation_split", o.dissipation_split);
+  add("contacts", o.contacts), add("contact skin", o.contact.skin), add("contact r_mu", o.contact.r_mu);
+  add("contact neighbours", o.contact.neighbours);
   add("elastic_block_fraction", o.elastic_block_fraction);
   add("samples", double(o.samples));
   for (double f : o.snapshot_fractions) add("snapshot_fraction", f);
@@ -341,8 +357,9 @@ struct run_state {
       w.value(v);
     for (double v : {r->peak_stress, r->peak_strain, r->peak_extensometer_strain, r->peak_compressive_stress,
                      r->peak_compressive_strain, r->Gf, r->reversal_strain, r->reversal_stress,
-                     r->max_energy_error})
+                     r->max_energy_error, r->largest_contact_overlap, r->contact_overlap_at_peak})
       w.value(v);
+    w.value(std::int32_t(r->contacts_at_peak));
     w.values(r->curve);
     w.value(std::uint64_t(r->snapshots.size()));
     for (const auto& d : r->snapshots) {
@@ -362,8 +379,9 @@ struct run_state {
     for (double* v : {last_u, last_stress, rate, rate_before, t_reversal, &wall_before}) *v = in.value<double>();
     for (double* v : {&r->peak_stress, &r->peak_strain, &r->peak_extensometer_strain, &r->peak_compressive_stress,
                       &r->peak_compressive_strain, &r->Gf, &r->reversal_strain, &r->reversal_stress,
-                      &r->max_energy_error})
+                      &r->max_energy_error, &r->largest_contact_overlap, &r->contact_overlap_at_peak})
       *v = in.value<double>();
+    r->contacts_at_peak = in.value<std::int32_t>();
     r->curve = in.values<curve_point>();
     const auto n = in.value<std::uint64_t>();
     r->snapshots.clear();
@@ -425,6 +443,18 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
   if constexpr (Model::damping) lat.set_damping(o.damping);
   else if (o.damping > 0) throw parameter_error("damping", o.damping, "0 (the model has no effect::damping)");
   lat.set_dissipation_split(o.dissipation_split);
+  if (o.contacts) lat.enable_contacts(o.contact);
+  // Without contacts, a list of the same pairs measures their overlaps only.
+  std::unique_ptr<lt::contact_list<T>> probe;
+  if (!o.contacts) {
+    std::vector<std::pair<int, int>> bonds;
+    bonds.reserve(s.beams.size());
+    for (const auto& b : s.beams) bonds.emplace_back(b.i, b.j);
+    std::vector<T> radius(s.radius.begin(), s.radius.end());
+    double r_mean = 0;
+    for (double x : s.radius) r_mean += x / double(s.radius.size());
+    probe = std::make_unique<lt::contact_list<T>>(std::move(radius), bonds, T(o.contact.skin * r_mean), T(0));
+  }
 
   std::vector<int> bottom, top;
   for (int i = 0; i < s.element_count(); ++i) {
@@ -537,6 +567,14 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
     p.extensometer_strain =
         (mean_z(lat.positions(), slab_high) - mean_z(lat.positions(), slab_low)) / extensometer_base - 1;
     p.energy = lat.energy();
+    if (probe) {
+      probe->update(lat.positions(), std::numeric_limits<int>::max());
+      const auto st = probe->stats(lat.positions());
+      p.contacts = st.count, p.contact_overlap = st.largest_overlap;
+    } else {
+      p.contacts = lat.contact_count(), p.contact_overlap = lat.largest_contact_overlap();
+    }
+    r.largest_contact_overlap = std::max(r.largest_contact_overlap, p.contact_overlap);
     if (o.elastic_block_fraction > 0) p.elastic_block_share = lat.elastic_block_share(o.elastic_block_fraction, 8);
     const double dW = 0.5 * (p.stress + last_stress) * (p.displacement - last_u);
     if (leg == 0 && o.program != loading_program::compression) r.Gf += dW;
@@ -549,6 +587,7 @@ cylinder_test_result run_cylinder_test(const cylinder_test_options& o, const lat
     if (p.stress > r.peak_stress)
       r.peak_stress = p.stress, r.peak_strain = p.strain, r.peak_extensometer_strain = p.extensometer_strain;
     if (-p.stress > r.peak_compressive_stress) r.peak_compressive_stress = -p.stress, r.peak_compressive_strain = -p.strain;
+    if (leg == 0 && new_peak) r.contacts_at_peak = p.contacts, r.contact_overlap_at_peak = p.contact_overlap;
     // A dip before the real peak (the stress wave of the start) may have triggered
     // post-peak snapshots: a higher peak of the first leg makes them void.
     if (leg == 0 && new_peak && next_snapshot > 0) {
@@ -645,7 +684,8 @@ public:
         dir + "/stress_strain.csv",
         std::vector<std::string>{"step", "time_s", "strain", "stress_Pa", "displacement_m", "leg",
                                  "broken_beams", "kinetic_J", "elastic_J", "dissipated_J", "damping_J",
-                                 "external_work_J", "extensometer_strain", "friction_J"},
+                                 "external_work_J", "extensometer_strain", "friction_J", "contact_J",
+                                 "unbonded_overlaps", "largest_overlap_mean_radii"},
         20);
   }
 
@@ -717,7 +757,7 @@ private:
     const auto& e = p.energy;
     csv_->row({double(p.step), p.time, p.strain, p.stress, p.displacement, double(p.leg), double(p.broken),
                e.kinetic, e.elastic, e.dissipated, e.damping, e.external_work, p.extensometer_strain,
-               e.friction});
+               e.friction, e.contact, double(p.contacts), p.contact_overlap});
   }
   void write_damage_csv(const std::string& stem, const damage_snapshot& d) const {
     lattice::csv_writer c(dir_ + "/" + stem + ".csv", {"x_m", "y_m", "z_m", "D", "broken"}, 4096);
