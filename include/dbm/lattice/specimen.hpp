@@ -270,6 +270,14 @@ struct specimen {
   }
 };
 
+/// Sets every beam's radius to r_mu times the mean radius of its two elements
+/// (paper Table 3), as the builder does: for an r_mu found on the built
+/// specimen (calibrate_elastic).
+inline void set_beam_radius_ratio(specimen& s, double r_mu) {
+  for (beam_site& bs : s.beams)
+    bs.radius = r_mu * 0.5 * (s.radius[static_cast<std::size_t>(bs.i)] + s.radius[static_cast<std::size_t>(bs.j)]);
+}
+
 namespace detail {
 
 using dbm::detail::format_number;
@@ -1116,8 +1124,7 @@ inline specimen build_packed(const region& r, const specimen_options& o) {
   for (const beam_site& bs : s.beams) face_sum += bs.A_voronoi;
   if (!s.beams.empty()) s.mean_face = face_sum / static_cast<double>(s.beams.size());
   set_mass_and_inertia(s, o.density);
-  for (beam_site& bs : s.beams)
-    bs.radius = o.r_mu * 0.5 * (s.radius[static_cast<std::size_t>(bs.i)] + s.radius[static_cast<std::size_t>(bs.j)]);
+  set_beam_radius_ratio(s, o.r_mu);
   drop_small_faces(s, o, count);
   return s;
 }
@@ -1205,8 +1212,7 @@ inline specimen build(const region& r, const specimen_options& o) {
     s.radius[q] = 0.5 * sum[q] / count[q];
   }
   set_mass_and_inertia(s, o.density);
-  for (beam_site& bs : s.beams)
-    bs.radius = o.r_mu * 0.5 * (s.radius[static_cast<std::size_t>(bs.i)] + s.radius[static_cast<std::size_t>(bs.j)]);
+  set_beam_radius_ratio(s, o.r_mu);
 
   drop_small_faces(s, o, count);
   return s;
