@@ -3,10 +3,12 @@
 default (energy-consistent) closure: the runs behind the table of
 docs/verification.md, "Compression and the time step".
 
-Runs build/examples/cylinder_compression for every (ends, speed, dt ratio, seed,
-perturbation), two runs at a time (one thread each), and writes OUT/closure_sweep.csv
-and a Markdown table (OUT/closure_sweep.md) with the peak, the largest energy-balance
-error and the spread of the peak between dt ratios.
+Runs build/examples/cylinder_compression on the Voronoi lattice without contacts
+(--lattice voronoi --contacts off: the documented sweeps' settings, not the program's
+defaults) for every (ends, speed, dt ratio, seed, perturbation), two runs at a time
+(one thread each), and writes OUT/closure_sweep.csv and a Markdown table
+(OUT/closure_sweep.md) with the peak, the largest energy-balance error and the spread
+of the peak between dt ratios.
 
 --perturb EPS... reruns each case with E_mu x (1 + EPS): a change far below anything
 physical (1e-12 moves the elastic response by 1e-12), which measures how far the peak
@@ -84,7 +86,7 @@ def run_one(exe, out, elements, e_mu, ends, speed, ratio, seed, eps, previous=No
     if not done and previous and key in previous:
         return previous[key]  # measured by an earlier sweep, kept in its CSV
     cmd = [str(exe), "--elements", str(elements), "--seed", str(seed), "--ends", ends, "--speed", str(speed),
-           "--dt-ratio", str(ratio), "--threads", "1", "--out", str(d)]
+           "--dt-ratio", str(ratio), "--lattice", "voronoi", "--contacts", "off", "--threads", "1", "--out", str(d)]
     if eps:
         cmd += ["--E-mu", repr(e_mu * (1 + eps))]
     if not done:

@@ -26,7 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(root, "scripts"))
 import benchlib  # noqa: E402
-import energy_conjugate_study as study  # noqa: E402  (runner)
+import energy_conjugate_study as study  # noqa: E402  (runner with PROGRAM_ARGS: Voronoi, no contacts)
 
 # Speeds (m/s) and the coefficients run at each: a 0.002 m/s run takes about
 # 5 minutes a case on 2 cores, 0.05 m/s 5 seconds.

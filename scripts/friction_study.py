@@ -26,7 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(root, "scripts"))
-import energy_conjugate_study as study  # noqa: E402  (runner, summaries, curves)
+import energy_conjugate_study as study  # noqa: E402  (runner with PROGRAM_ARGS: Voronoi, no contacts; summaries, curves)
 import friction_speed_study as speed  # noqa: E402  (its block's markers and place)
 
 MUS_FIG13 = (0.0, 0.2, 0.5, 1.0)

@@ -7,7 +7,7 @@ Runs programs of an existing build (it builds nothing):
                                        1 and 2 threads, full model and elastic
   <build>/examples/cylinder_tension    under GNU time -v: peak resident memory of
                                        the 22000-element tension set-up and first
-                                       steps (--max-strain small)
+                                       steps (--max-strain small; --lattice voronoi)
 and writes the section "Lattice step" of docs/performance.md (between its
 markers), with the issue's targets beside the measured values.
 
@@ -49,14 +49,14 @@ def peak_rss(build):
         # Memory is allocated at set-up: a short run (fast loading, tiny strain)
         # has the peak of a complete one but for the growing CSV rows.
         cmd = ["/usr/bin/time", "-v", str(exe), "--elements", "22000", "--speed", "0.05",
-               "--max-strain", "1e-5", "--threads", "2", "--out", out]
+               "--max-strain", "1e-5", "--threads", "2", "--lattice", "voronoi", "--out", out]
         rc, so, se = benchlib.run(cmd)
         m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", se)
         if not m:
             return None, f"no GNU time output (exit {rc})"
         steps = re.search(r'"steps":\s*(\d+)', (Path(out) / "summary.json").read_text()) \
             if (Path(out) / "summary.json").exists() else None
-        return int(m.group(1)) / 1024.0, "cylinder_tension " + " ".join(cmd[3:11]) + (
+        return int(m.group(1)) / 1024.0, "cylinder_tension " + " ".join(cmd[3:13]) + (
             f" ({steps.group(1)} steps)" if steps else "")
 
 

@@ -30,7 +30,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(root, "scripts"))
-import energy_conjugate_study as study  # noqa: E402  (runner, machine)
+import energy_conjugate_study as study  # noqa: E402  (runner with PROGRAM_ARGS: Voronoi; machine)
 
 DT = 0.5  # cylinder_tension's default dt / dt_crit
 # (label, --precision, --dt-ratio)
