@@ -26,4 +26,9 @@ if(DBM_BUILD_TESTS AND TARGET dbm::specimen)
   add_test(NAME example_protected_ends_effects
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/examples/protected_ends_effects.sh
                    $<TARGET_FILE:cylinder_tension> ${CMAKE_CURRENT_BINARY_DIR}/protected_ends_effects)
+  # The default lattice of the cylinder programs (docs/verification.md, "The default lattice").
+  add_test(NAME example_default_lattice
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/examples/default_lattice.sh
+                   $<TARGET_FILE:cylinder_tension> $<TARGET_FILE:cylinder_compression>
+                   ${CMAKE_CURRENT_BINARY_DIR}/default_lattice)
 endif()

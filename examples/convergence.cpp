@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   namespace ex = dbm::examples;
   CLI::App app{"dbm convergence of the cylinder tension with the element count (paper Fig. 10-11)"};
   ex::common_options opt;
-  ex::add_common_options(app, opt, "results/convergence", "300 and 600 elements, 2 seeds each, at 100 mm/s");
+  ex::add_common_options(app, opt, "results/convergence", "600 and 1700 elements, 2 seeds each, at 100 mm/s (the packed lattice needs 600 to reach its solid fraction)");
   ex::cylinder_test_options o;
   o.dt_ratio = ex::tension_dt_ratio;
   ex::add_cylinder_options(app, o);
@@ -30,9 +30,13 @@ int main(int argc, char** argv) {
   int seeds = 5;
   app.add_option("--sizes", sizes, "element counts")->delimiter(',')->check(CLI::Range(2, 100000000));
   app.add_option("--seeds", seeds, "seeds per size (from --seed on)")->capture_default_str()->check(CLI::Range(1, 1000));
+  ex::lattice_cli_options lattice;
+  ex::add_lattice_options(app, lattice);
+  ex::add_lattice_run_options(app, lattice);
   CLI11_PARSE(app, argc, argv);
+  ex::apply_lattice_defaults(app, lattice, o, false);
   if (opt.quick) {
-    if (app.count("--sizes") == 0) sizes = {300, 600};
+    if (app.count("--sizes") == 0) sizes = {600, 1700};
     if (app.count("--seeds") == 0) seeds = 2;
     if (app.count("--speed") == 0) o.speed = 0.1;
   }
@@ -42,8 +46,8 @@ int main(int argc, char** argv) {
   try {
     std::filesystem::create_directories(opt.out);
     dbm::lattice::csv_writer csv(opt.out + "/convergence.csv",
-                                 {"elements", "seed", "beams", "raised_beams", "peak_stress_Pa", "peak_strain",
-                                  "Gf_J_m2", "failed", "steps", "dt_s", "wall_s"});
+                                 {"elements", "seed", "beams", "raised_beams", "E_mu_Pa", "r_mu", "peak_stress_Pa",
+                                  "peak_strain", "Gf_J_m2", "failed", "steps", "dt_s", "wall_s"});
     ex::summary sum;
     sum.set_options(opt);
     nlohmann::json per_size = nlohmann::json::array();
@@ -55,13 +59,14 @@ int main(int argc, char** argv) {
       for (int k = 0; k < seeds; ++k) {
         o.elements = n;
         o.seed = opt.seed + std::uint64_t(k);
-        const auto s = ex::build_cylinder(o);
+        const auto s = ex::build_cylinder(o, lattice);
         const std::string dir = opt.out + "/n" + std::to_string(n) + "_s" + std::to_string(o.seed);
         ex::file_observer files(dir, 0);
         const auto t0 = std::chrono::steady_clock::now();
-        const auto r = ex::run_cylinder_test<ex::with_closure>(o, s, files);
+        const auto r = ex::run_cylinder_test<ex::with_closure_program>(o, s, files);
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        csv.row({double(r.elements), double(o.seed), double(r.beams), double(r.raised_beams), r.peak_stress,
+        csv.row({double(r.elements), double(o.seed), double(r.beams), double(r.raised_beams), o.E_mu, o.r_mu,
+                 r.peak_stress,
                  r.peak_strain, r.Gf, double(r.completed), double(r.steps), r.dt, wall});
         csv.flush();
         std::printf("%6d elements, seed %llu: peak %.4g Pa, G_f %.4g J/m^2, %s, %ld steps, %.1f s\n", r.elements,
@@ -86,6 +91,8 @@ int main(int argc, char** argv) {
                           {"wall_s_mean", mean(walls)}, {"max_energy_error", worst_balance}});
     }
     sum.set("elements", sizes).set("beams", nullptr).set("steps", steps).set("dt", nullptr);
+    sum.set("lattice", lattice.lattice).set("protected_ends_m", o.protected_ends);
+    sum.set("elastic_calibration_at_setup", lattice.calibrate);
     sum.set("speed_m_s", o.speed).set("dt_ratio", o.dt_ratio).set("E_mu_Pa", o.E_mu).set("r_mu", o.r_mu);
     sum.set("G_f_I_J_m2", o.G_f);
     sum.set("eps_e_I", o.eps_e).set("alpha", o.alpha).set("sizes", per_size).set("all_failed", all_failed);

@@ -6,7 +6,10 @@
 //
 //   cylinder_compression [--ends free|clamped] [--end-at F] [cylinder options]
 //                        [--checkpoint-every K] [--restart FILE]
-//                        [--lattice voronoi|packed] [lattice options] [--effects E] [common options]
+//                        [--lattice packed|voronoi] [lattice options] [--effects E] [common options]
+//
+// The packed lattice (default) runs with contacts between unbonded elements
+// (--contacts, docs/model.md section 8.7).
 //
 // Writes DIR/stress_strain.csv (stress tension positive), DIR/summary.json
 // (peak_compressive_stress_Pa, and with --tensile-peak the compression/tension
@@ -39,11 +42,12 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   ex::lattice_cli_options lattice;
   ex::add_lattice_options(app, lattice);
+  ex::add_lattice_run_options(app, lattice);
   std::string effects = "all";
   ex::add_effects_option(app, effects);
   ex::add_friction_option(app, o.friction);
   CLI11_PARSE(app, argc, argv);
-  ex::apply_lattice_calibration(app, lattice, o);
+  ex::apply_lattice_defaults(app, lattice, o, true);
   if (opt.quick && app.count("--speed") == 0) o.speed = 0.25;
   o.elements = opt.elements > 0 ? opt.elements : (opt.quick ? 600 : 5700);
   o.seed = opt.seed;
@@ -59,7 +63,7 @@ int main(int argc, char** argv) {
                 "alpha %g; effects %s\n", s.element_count(), s.beam_count(), dbm::lattice::to_string(s.lattice),
                 ends.c_str(), o.speed, o.alpha, effects.c_str());
     ex::file_observer files(opt.out, opt.vtk_every);
-    const auto r = ex::with_effects(effects, [&](auto model) {
+    const auto r = ex::with_effects<ex::program_effects>(effects, [&](auto model) {
       return ex::run_cylinder_test<decltype(model)>(o, s, files);
     });
     files.flush();
@@ -68,7 +72,7 @@ int main(int argc, char** argv) {
                 r.completed ? "softening reached" : "NOT past the peak", r.steps,
                 r.curve.empty() ? 0 : r.curve.back().broken, r.wall_s);
     ex::set_cylinder_summary(sum, o, r);
-    ex::set_lattice_summary(sum, s);
+    ex::set_lattice_summary(sum, s, lattice);
     sum.set("effects", effects);
     if (tensile_peak > 0) {
       sum.set("tensile_peak_Pa", tensile_peak).set("compression_tension_ratio", r.peak_compressive_stress / tensile_peak);

@@ -3,15 +3,16 @@
 //
 //   cylinder_tension [--speed V] [--E-mu PA] [--r-mu R] [--Gf J/m2] [--eps-e E] [--alpha A]
 //                    [--dt-ratio R] [--damping C] [--max-strain S] [--checkpoint-every K]
-//                    [--restart FILE] [--lattice voronoi|packed] [lattice options] [--effects E]
-//                    [--protected-ends L] [--precision double|mixed|float] [common options]
+//                    [--restart FILE] [--lattice packed|voronoi] [lattice options] [--effects E]
+//                    [--precision double|mixed|float] [common options]
 //
 // Set-up and measurements: include/dbm/verify/cylinder_test.hpp (free ends moving at
 // +-V/2); the lattice options (examples/common/cylinder_cli.hpp, docs/lattice.md):
-// --lattice packed for the packed-sphere lattice, --drop-faces THETA (no beam on
-// the faces below THETA x the mean face), --energy-scaling; --effects drops one of
-// the model's effects (docs/accuracy-cost.md); --protected-ends L makes the end
-// layers non-damageable (F_D ramp, cylinder_test_options::protected_ends); --precision
+// --lattice voronoi for the Voronoi lattice (the packed-sphere one is the default,
+// with non-damageable end layers, --protected-ends L, and its elastic calibration
+// at set-up), --contacts on|off, --drop-faces THETA (no beam on the faces below
+// THETA x the mean face), --energy-scaling; --effects drops one of
+// the model's effects (docs/accuracy-cost.md); --precision
 // mixed runs the beams in float with the elements in double (docs/accuracy-cost.md). The
 // curve has the mid-length extensometer's strain beside the imposed one.  The run stops when
 // the stress has fallen below 1% of its peak past twice the peak strain (or at
@@ -31,11 +32,14 @@ namespace {
 
 template <class Model, class T = double, class B = T>
 int run(const dbm::examples::common_options& opt, dbm::examples::cylinder_test_options o,
-        const dbm::examples::lattice_cli_options& l, const std::string& effects = "all") {
+        dbm::examples::lattice_cli_options l, const std::string& effects = "all") {
   namespace ex = dbm::examples;
   ex::summary sum;
   sum.set_options(opt);
-  o.elements = opt.elements > 0 ? opt.elements : (opt.quick ? 600 : 5700);
+  // --quick: 1700 elements at 50 mm/s, the smallest size whose peak and G_f are
+  // within the seeds' scatter of the paper's (docs/verification.md, "The default
+  // lattice"); 600 elements give G_f 54-87 J/m^2 over three seeds.
+  o.elements = opt.elements > 0 ? opt.elements : (opt.quick ? 1700 : 5700);
   o.seed = opt.seed;
   o.program = ex::loading_program::tension;
   ex::set_checkpoint_path(o, opt);
@@ -63,7 +67,7 @@ int run(const dbm::examples::common_options& opt, dbm::examples::cylinder_test_o
                                                   std::to_string(end_fraction) + " of the peak").c_str(),
               r.steps, r.curve.empty() ? 0 : r.curve.back().broken, r.wall_s);
   ex::set_cylinder_summary(sum, o, r);
-  ex::set_lattice_summary(sum, s);
+  ex::set_lattice_summary(sum, s, l);
   sum.set("failed", r.completed).set("damping", o.damping).set("effects", effects);
   sum.set("precision", std::is_same_v<T, B> ? (sizeof(T) == 4 ? "float" : "double") : "mixed");
   std::printf("wrote %s/stress_strain.csv and %s\n", opt.out.c_str(), sum.write(opt.out).c_str());
@@ -76,12 +80,13 @@ int main(int argc, char** argv) {
   CLI::App app{"dbm cylinder tension to failure (paper 3.2)"};
   dbm::examples::common_options opt;
   dbm::examples::add_common_options(app, opt, "results/cylinder_tension",
-                                    "600 elements at 50 mm/s, dt 0.5 dt_crit: seconds");
+                                    "1700 elements at 50 mm/s, dt 0.5 dt_crit: seconds");
   dbm::examples::cylinder_test_options o;
   o.dt_ratio = dbm::examples::tension_dt_ratio;
   dbm::examples::add_cylinder_options(app, o);
   dbm::examples::lattice_cli_options lattice;
   dbm::examples::add_lattice_options(app, lattice);
+  dbm::examples::add_lattice_run_options(app, lattice);
   app.add_option("--damping", o.damping, "local numerical damping in [0, 1) (0: off)")->capture_default_str();
   dbm::examples::add_checkpoint_options(app, o);
   // The accuracy-cost knobs (docs/accuracy-cost.md): curvilinear rule and scalar type.
@@ -95,34 +100,19 @@ int main(int argc, char** argv) {
   std::string effects = "all";
   dbm::examples::add_effects_option(app, effects);
   dbm::examples::add_friction_option(app, o.friction);
-  app.add_option("--protected-ends", o.protected_ends,
-                 "non-damageable end layers: F_D = 0 in the end groups' depth, a smoothstep to 1 over this "
-                 "length beyond (m; 0: off; with --effects all or energy_conjugate)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
-  dbm::examples::apply_lattice_calibration(app, lattice, o);
+  dbm::examples::apply_lattice_defaults(app, lattice, o, false);
   if (opt.quick && app.count("--speed") == 0) o.speed = 0.05;
   try {
     namespace fx = dbm::effect;
     namespace cv = dbm::curvilinear;
     effects = dbm::examples::effects_with_friction(effects, o.friction);
-    if (o.protected_ends > 0) {
-      // F_D of the end layers needs effect::damage_factor: compiled for the
-      // paper's model and the energy-conjugate law only (each combination is
-      // one more compiled model), the two the lattice comparisons need.
-      if ((effects != "all" && effects != "energy_conjugate") || o.damping > 0 || rule != "second_order" ||
-          precision != "double")
-        throw dbm::parameter_error("protected_ends", o.protected_ends,
-                                   "0 with --effects other than all and energy_conjugate, --damping, --rule "
-                                   "or --precision");
-      if (effects == "energy_conjugate")
-        return run<dbm::model<fx::all | fx::energy_conjugate | fx::damage_factor>>(opt, o, lattice, effects);
-      return run<dbm::model<fx::all | fx::damage_factor>>(opt, o, lattice, effects);
-    }
+    // Every model carries effect::damage_factor (program_effects: the protected end layers).
+    constexpr unsigned F = dbm::examples::program_effects;
     if (effects != "all") {
       if (o.damping > 0 || rule != "second_order" || precision != "double")
         throw dbm::parameter_error("effects", 0.0, "all with --damping, --rule or --precision");
-      return dbm::examples::with_effects(effects, [&](auto model) {
+      return dbm::examples::with_effects<F>(effects, [&](auto model) {
         return run<decltype(model)>(opt, o, lattice, effects);
       });
     }
@@ -130,14 +120,14 @@ int main(int argc, char** argv) {
       if (o.damping > 0) throw dbm::parameter_error("damping", o.damping, "0 with --rule or --precision");
       if (precision != "double" && rule != "second_order")
         throw dbm::parameter_error("precision", 0.0, "double with --rule (one knob at a time)");
-      if (precision == "float") return run<dbm::model<>, float>(opt, o, lattice);
-      if (precision == "mixed") return run<dbm::model<>, double, float>(opt, o, lattice);
-      if (rule == "gl2") return run<dbm::model<fx::all, cv::gauss_legendre<2>>>(opt, o, lattice);
-      if (rule == "gl3") return run<dbm::model<fx::all, cv::gauss_legendre<3>>>(opt, o, lattice);
-      return run<dbm::model<fx::all, cv::gauss_legendre<5>>>(opt, o, lattice);
+      if (precision == "float") return run<dbm::model<fx::all | F>, float>(opt, o, lattice);
+      if (precision == "mixed") return run<dbm::model<fx::all | F>, double, float>(opt, o, lattice);
+      if (rule == "gl2") return run<dbm::model<fx::all | F, cv::gauss_legendre<2>>>(opt, o, lattice);
+      if (rule == "gl3") return run<dbm::model<fx::all | F, cv::gauss_legendre<3>>>(opt, o, lattice);
+      return run<dbm::model<fx::all | F, cv::gauss_legendre<5>>>(opt, o, lattice);
     }
-    return o.damping > 0 ? run<dbm::model<dbm::effect::all | dbm::effect::damping>>(opt, o, lattice)
-                         : run<dbm::model<>>(opt, o, lattice);
+    return o.damping > 0 ? run<dbm::model<fx::all | fx::damping | F>>(opt, o, lattice)
+                         : run<dbm::model<fx::all | F>>(opt, o, lattice);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cylinder_tension: %s\n", e.what());
     return 1;

@@ -7,7 +7,7 @@
 //
 //   specimen_info [--shape cylinder|prism|plate] [--elements N] [--seed S] [--r-mu R]
 //                 [--E-mu PA] [--nu-mu NU] [--Gf J/m2] [--eps-e E] [--alpha A]
-//                 [--lattice voronoi|packed] [--solid-fraction F] [--radius-spread S]
+//                 [--lattice packed|voronoi] [--solid-fraction F] [--radius-spread S]
 //                 [--contact-gap G] [--drop-faces THETA] [--energy-scaling eq8|voronoi_face]
 //                 [--vtk] [--out DIR]
 //
@@ -62,7 +62,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::IsMember({"cylinder", "prism", "plate"}));
   app.add_option("--r-mu", r_mu, "beam radius / mean element radius")->capture_default_str()
       ->check(CLI::PositiveNumber);
-  app.add_option("--E-mu", E_mu, "micro Young modulus for the time step and the snap-back count, Pa")
+  app.add_option("--E-mu", E_mu, "micro Young modulus for the time step and the snap-back count, Pa (packed "
+                 "lattice: 1.993e11)")
       ->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--nu-mu", nu_mu, "micro Poisson ratio (snap-back count)")->capture_default_str();
   app.add_option("--Gf", G_f, "material G_f,I, J/m^2 (snap-back count)")->capture_default_str()
@@ -72,6 +73,9 @@ int main(int argc, char** argv) {
   dbm::examples::add_lattice_options(app, lattice);
   app.add_flag("--vtk", vtk, "write DIR/specimen_elements.vtp and DIR/specimen_beams.vtp");
   CLI11_PARSE(app, argc, argv);
+  // The packed lattice's E_mu at the paper's size (docs/lattice.md, "Calibration":
+  // 5700 elements, three seeds); the programs that run a test calibrate each specimen.
+  if (lattice.lattice == "packed" && app.count("--E-mu") == 0) E_mu = 1.993e11;
   const std::string& scaling = lattice.energy_scaling;
   try {
     dbm::examples::summary sum;
@@ -162,7 +166,7 @@ int main(int argc, char** argv) {
     sum.set("A_voronoi_mean_m2", a_mean).set("A_voronoi_min_m2", a_min).set("A_voronoi_max_m2", a_max);
     sum.set("build_s", build_s).set("r_mu", r_mu).set("E_mu_Pa", E_mu).set("nu_mu", nu_mu);
     sum.set("G_f_I_J_m2", G_f).set("eps_e_I", eps_e).set("alpha", alpha);
-    dbm::examples::set_lattice_summary(sum, s);
+    dbm::examples::set_lattice_summary(sum, s, lattice);
     nlohmann::json small = nlohmann::json::array(), large = nlohmann::json::array(),
                    planes = nlohmann::json::array();
     for (const auto& f : g.small) small.push_back({{"fraction", f.fraction}, {"count", f.count}, {"share", f.share}});

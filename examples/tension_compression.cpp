@@ -87,7 +87,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   double friction = 0;
   ex::add_friction_option(app, friction);
+  ex::lattice_cli_options lattice;
+  ex::add_lattice_options(app, lattice);
+  ex::add_lattice_run_options(app, lattice);
   CLI11_PARSE(app, argc, argv);
+  ex::apply_lattice_defaults(app, lattice, o, true);
   if (opt.quick && app.count("--speed") == 0) o.speed = 0.05;
   // Without closure the compressive leg runs to -max_strain: shorter in a quick run.
   if (opt.quick && app.count("--max-strain") == 0) o.max_strain = 1.2e-3;
@@ -95,22 +99,24 @@ int main(int argc, char** argv) {
   o.seed = opt.seed;
   o.program = ex::loading_program::tension_unload_compression;
   try {
-    const auto s = ex::build_cylinder(o);
+    const auto s = ex::build_cylinder(o, lattice);
     std::printf("cylinder R 35 mm x 70 mm: %d elements, %d beams; speed %g m/s, alpha %g\n", s.element_count(),
                 s.beam_count(), o.speed, o.alpha);
     ex::summary sum;
     sum.set_options(opt);
     bool completed = true;
     nlohmann::json cases = nlohmann::json::object();
-    if (closure != "off") cases["closure"] = run_case<ex::with_closure>(opt, o, s, "closure", completed);
-    if (closure != "on") cases["no_closure"] = run_case<ex::without_closure>(opt, o, s, "no_closure", completed);
+    if (closure != "off") cases["closure"] = run_case<ex::with_closure_program>(opt, o, s, "closure", completed);
+    if (closure != "on") cases["no_closure"] = run_case<ex::without_closure_program>(opt, o, s, "no_closure", completed);
     if (friction > 0) {
       ex::cylinder_test_options of = o;
       of.friction = friction;
-      cases["friction"] = run_case<dbm::model<dbm::effect::all | dbm::effect::friction>>(opt, of, s, "friction",
-                                                                                         completed);
+      cases["friction"] = run_case<dbm::model<dbm::effect::all | dbm::effect::friction | ex::program_effects>>(
+          opt, of, s, "friction", completed);
     }
     sum.set("elements", s.element_count()).set("beams", s.beam_count()).set("steps", nullptr).set("dt", nullptr);
+    ex::set_lattice_summary(sum, s, lattice);
+    sum.set("protected_ends_m", o.protected_ends).set("contacts", o.contacts);
     sum.set("speed_m_s", o.speed).set("alpha", o.alpha).set("unload_fraction", o.unload_fraction);
     sum.set("compress_to", o.compress_to).set("cases", cases).set("completed", completed);
     if (friction > 0) sum.set("friction_mu", friction);

@@ -75,7 +75,20 @@ inline void set_checkpoint_path(cylinder_test_options& o, const common_options& 
 /// The lattice's options beyond cylinder_test_options (dbm/lattice/specimen.hpp):
 /// which builder, and its options.
 struct lattice_cli_options {
-  std::string lattice = "voronoi";  ///< voronoi or packed
+  /// packed (default: the lattice that reproduces the paper's calibration and
+  /// tension, docs/verification.md) or voronoi.
+  std::string lattice = "packed";
+  /// Non-damageable end layers (cylinder_test_options::protected_ends, m); < 0:
+  /// the lattice's default, default_protected_ends for packed, 0 for voronoi.
+  double protected_ends = -1;
+  /// Contact between unbonded elements: on, off, or "default" (the program's:
+  /// on where cracked parts close, compression and tension-unload-compression).
+  std::string contacts = "default";
+  /// Out: the elastic calibration build_cylinder made at set-up (calibrated false
+  /// when E_mu and r_mu were given, or on the Voronoi lattice).
+  bool calibrate = false, calibrated = false;
+  lattice::calibration calibration{};
+  double calibration_s = 0;
   double drop_faces = 0;  ///< no beam on faces below this fraction of the mean face, in [0, 1)
   std::string energy_scaling = "eq8";  ///< eq8 (paper) or voronoi_face
   lattice::packing_options packing;
@@ -83,8 +96,9 @@ struct lattice_cli_options {
 
 inline void add_lattice_options(CLI::App& app, lattice_cli_options& l) {
   app.add_option("--lattice", l.lattice,
-                 "voronoi (RSA points, a beam per Voronoi face) or packed (packed spheres, a beam per contact; "
-                 "--E-mu and --r-mu then default to its calibration, 199.3 GPa and 0.6027)")
+                 "packed (default: packed spheres, a beam per contact, non-damageable end layers, E_mu and r_mu "
+                 "calibrated on the specimen at set-up unless given) or voronoi (RSA points, a beam per Voronoi "
+                 "face, the 5700-element calibration 100.3 GPa and 0.4286, no protected ends)")
       ->capture_default_str()->check(CLI::IsMember({"voronoi", "packed"}));
   app.add_option("--drop-faces", l.drop_faces,
                  "no beam on faces below THETA x the mean face, THETA in [0, 1) (0: every face)")
@@ -100,17 +114,42 @@ inline void add_lattice_options(CLI::App& app, lattice_cli_options& l) {
       ->capture_default_str();
 }
 
-/// The packed-sphere lattice's elastic calibration on the cylinder of paper 3.2
-/// (docs/lattice.md, "Calibration": 5700 elements, seeds 1-3, E_M 39.4 GPa, nu_M 0.2).
-inline constexpr double packed_E_mu = 1.993e11, packed_r_mu = 0.6027;
+/// The options of a cylinder test's lattice beyond its builder's: protected end
+/// layers and contacts (the programs that run a test; after add_lattice_options).
+inline void add_lattice_run_options(CLI::App& app, lattice_cli_options& l) {
+  app.add_option("--protected-ends", l.protected_ends,
+                 "non-damageable end layers: F_D = 0 in the end groups' depth, a smoothstep to 1 over this length "
+                 "beyond (m; 0: off; default 0.005 on the packed lattice, 0 on the Voronoi one)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--contacts", l.contacts,
+                 "contact between elements that share no beam (frictionless, docs/model.md section 8.7): on, "
+                 "off, or default (on in compression and tension-unloading-compression, off in tension, whose "
+                 "unbonded pairs do not close; the overlaps are measured either way)")
+      ->capture_default_str()->check(CLI::IsMember({"default", "on", "off"}));
+}
 
-/// With --lattice packed, E_mu and r_mu not given on the command line take the
-/// packed lattice's calibration (the defaults of cylinder_test_options are the
-/// Voronoi lattice's).
-inline void apply_lattice_calibration(const CLI::App& app, const lattice_cli_options& l, cylinder_test_options& o) {
-  if (l.lattice != "packed") return;
-  if (app.count("--E-mu") == 0) o.E_mu = packed_E_mu;
-  if (app.count("--r-mu") == 0) o.r_mu = packed_r_mu;
+/// The packed lattice's non-damageable end layers (m): without them its crack
+/// forms at an end layer in four seeds of five and G_f falls to 35.5 J/m^2
+/// (docs/verification.md section 7, "Where the crack forms").
+inline constexpr double default_protected_ends = 0.005;
+
+/// The paper's macro elastic targets (Table 3), which the calibration at set-up reaches.
+inline constexpr double E_M_target = 39.4e9, nu_M_target = 0.2;
+
+/// The lattice's defaults after parsing: on the packed lattice, protected end
+/// layers unless --protected-ends was given, and E_mu and r_mu calibrated on
+/// each specimen at set-up unless one of them was given (E_mu changes by 10%
+/// from 1700 to 13000 elements and by 5% between seeds at 5700: a constant
+/// would miss E_M by that much; the calibration costs a few static solves,
+/// seconds at 5700 elements, docs/lattice.md "Calibration"). The Voronoi
+/// lattice keeps cylinder_test_options' constants, with which its documented
+/// results were computed.
+inline void apply_lattice_defaults(const CLI::App& app, lattice_cli_options& l, cylinder_test_options& o,
+                                   bool contacts_by_default) {
+  const bool packed = l.lattice == "packed";
+  o.contacts = l.contacts == "on" || (l.contacts == "default" && contacts_by_default);
+  o.protected_ends = l.protected_ends >= 0 ? l.protected_ends : (packed ? default_protected_ends : 0.0);
+  l.calibrate = packed && app.count("--E-mu") == 0 && app.count("--r-mu") == 0;
 }
 
 /// The builder's options for a seed, an element count and r_mu with the lattice options.
@@ -128,19 +167,49 @@ inline lattice::specimen_options specimen_options_of(std::uint64_t seed, int ele
   return so;
 }
 
+/// The programs' models carry effect::damage_factor, for the packed lattice's
+/// protected end layers (F_D); where F_D = 1 everywhere it multiplies the law's
+/// damage increment by 1, which changes no bit.
+inline constexpr unsigned program_effects = effect::damage_factor;
+using with_closure_program = dbm::model<with_closure::effects | program_effects>;
+using without_closure_program = dbm::model<without_closure::effects | program_effects>;
+
 // build_cylinder(o) of the harness beside the overload below (a using-directive
 // would be hidden by it).
 using verify::build_cylinder;
 
-/// The specimen of a test (build_cylinder) with the lattice options.
-inline lattice::specimen build_cylinder(const cylinder_test_options& o, const lattice_cli_options& l) {
-  return lattice::build_specimen(lattice::cylinder{o.radius, o.length},
-                                 specimen_options_of(o.seed, o.elements, o.r_mu, l));
+/// The specimen of a test (build_cylinder) with the lattice options; with
+/// l.calibrate, E_mu and r_mu calibrated on it (lattice::calibrate_elastic to
+/// E_M_target, nu_M_target with o.nu_mu), written into o and l.calibration, and
+/// the beams' radii set to the r_mu found.
+inline lattice::specimen build_cylinder(cylinder_test_options& o, lattice_cli_options& l) {
+  auto s = lattice::build_specimen(lattice::cylinder{o.radius, o.length},
+                                   specimen_options_of(o.seed, o.elements, o.r_mu, l));
+  l.calibrated = false;
+  if (l.calibrate) {
+    const auto t0 = std::chrono::steady_clock::now();
+    l.calibration = lattice::calibrate_elastic(s, E_M_target, nu_M_target, o.nu_mu);
+    l.calibration_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    l.calibrated = true;
+    o.E_mu = l.calibration.E_mu;
+    o.r_mu = l.calibration.r_mu;
+    lattice::set_beam_radius_ratio(s, o.r_mu);
+    std::printf("elastic calibration at set-up: r_mu = %.4f, E_mu = %.4g Pa (E_M %.4g Pa, nu_M %.4f; %d solves, "
+                "%.1f s)\n", o.r_mu, o.E_mu, l.calibration.E_macro, l.calibration.nu_macro,
+                l.calibration.evaluations, l.calibration_s);
+  }
+  return s;
 }
 
 /// What the lattice options made of the specimen, in summary.json.
-inline void set_lattice_summary(summary& sum, const lattice::specimen& s) {
+inline void set_lattice_summary(summary& sum, const lattice::specimen& s, const lattice_cli_options& l) {
   sum.set("lattice", lattice::to_string(s.lattice));
+  if (l.calibrated)
+    sum.set("elastic_calibration", nlohmann::json{{"at_setup", true}, {"E_macro_Pa", l.calibration.E_macro},
+                                                  {"nu_macro", l.calibration.nu_macro},
+                                                  {"solves", l.calibration.evaluations}, {"wall_s", l.calibration_s}});
+  else
+    sum.set("elastic_calibration", nlohmann::json{{"at_setup", false}});
   sum.set("drop_faces", s.drop_faces).set("dropped_faces", s.dropped_faces);
   sum.set("mean_face_m2", s.mean_face).set("energy_scaling", lattice::to_string(s.fracture_energy));
   if (s.lattice == lattice::lattice_kind::packed_spheres)
@@ -167,6 +236,13 @@ inline void set_cylinder_summary(summary& sum, const cylinder_test_options& o, c
   sum.set("max_energy_error", r.max_energy_error);
   sum.set("energy_balance_holds", report_energy_balance(r.max_energy_error));
   sum.set("run_wall_s", r.wall_s);
+  sum.set("contacts", nlohmann::json{{"on", o.contacts},
+                                     {"largest_overlap_mean_radii", r.largest_contact_overlap},
+                                     {"at_peak", {{"pairs", r.contacts_at_peak},
+                                                  {"largest_overlap_mean_radii", r.contact_overlap_at_peak}}},
+                                     {"at_end", {{"pairs", r.curve.empty() ? 0 : r.curve.back().contacts},
+                                                 {"largest_overlap_mean_radii",
+                                                  r.curve.empty() ? 0.0 : r.curve.back().contact_overlap}}}});
   if (o.friction > 0) {
     sum.set("friction_mu", o.friction)
         .set("friction_J", r.curve.empty() ? 0.0 : r.curve.back().energy.friction);
@@ -182,7 +258,7 @@ inline void set_cylinder_summary(summary& sum, const cylinder_test_options& o, c
                                      {"dissipated_J", e.dissipated}, {"damping_J", e.damping},
                                      {"dissipated_mode_I_J", e.dissipated_mode_I},
                                      {"dissipated_mode_II_J", e.dissipated_mode_II},
-                                     {"external_work_J", e.external_work}});
+                                     {"external_work_J", e.external_work}, {"contact_J", e.contact}});
     if (e.dissipation_split.on) {
       const auto& d = e.dissipation_split;
       sum.set("dissipation_split", nlohmann::json{{"axial_J", d.axial}, {"bending_shear_J", d.bending_shear},

@@ -2,7 +2,7 @@
 # cylinder_tension --protected-ends runs the paper's model and the energy-conjugate
 # law (the two laws of the packed-lattice comparisons, docs/verification.md
 # section 7), each with its own law: the summaries name it and their G_f differ;
-# another --effects with protected ends is refused naming the option.
+# another --effects runs with protected ends too.
 #   protected_ends_effects.sh PROGRAM WORKDIR      (PROGRAM: cylinder_tension)
 set -euo pipefail
 program=$1
@@ -25,10 +25,10 @@ gf_ec=$(field energy_conjugate Gf_J_m2)
 [ -n "$gf_all" ] && [ -n "$gf_ec" ] || fail "no Gf_J_m2 in the summaries"
 [ "$gf_all" != "$gf_ec" ] || fail "the two laws gave the same G_f ($gf_all): the variant was not run"
 
-set +e
-"$program" "${run[@]}" --effects mode_I --out "$work/mode_I" >"$work/mode_I.log" 2>&1
-rc=$?
-set -e
-[ "$rc" -ne 0 ] || fail "--effects mode_I with --protected-ends was accepted"
-grep -q "protected_ends" "$work/mode_I.log" || fail "the refusal does not name protected_ends: $(cat "$work/mode_I.log")"
-echo "protected_ends_effects: G_f $gf_all (all) and $gf_ec (energy_conjugate) J/m^2; mode_I refused"
+# Every model of the programs carries effect::damage_factor: another law runs
+# with protected ends too, and says so.
+"$program" "${run[@]}" --effects mode_I --out "$work/mode_I" >"$work/mode_I.log" 2>&1 ||
+  fail "--effects mode_I with --protected-ends failed: $(cat "$work/mode_I.log")"
+[ "$(field mode_I protected_ends_m)" = "0.005" ] || fail "mode_I: protected_ends_m is '$(field mode_I protected_ends_m)'"
+[ "$(field mode_I energy_balance_holds)" = "true" ] || fail "mode_I: the energy balance broke"
+echo "protected_ends_effects: G_f $gf_all (all) and $gf_ec (energy_conjugate) J/m^2; mode_I runs with them too"

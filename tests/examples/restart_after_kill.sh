@@ -9,7 +9,9 @@ program=$1
 work=$2
 rm -rf "$work"
 mkdir -p "$work"
-run=(--elements 300 --speed 0.2 --dt-ratio 0.1 --vtk-every 2000)
+# The Voronoi lattice: 300 elements (the packed one needs more to reach its
+# solid fraction), a run long enough to be killed halfway.
+run=(--lattice voronoi --elements 300 --speed 0.2 --dt-ratio 0.1 --vtk-every 2000)
 fail() { echo "restart_after_kill: $*" >&2; exit 1; }
 
 # 1. The uninterrupted run.
@@ -81,9 +83,9 @@ refused() {  # why, expected text, options...
 }
 ckpt="$work/killed/checkpoint.bin"
 refused "other options" "checkpoint '$ckpt' is of another run: it was written with 'speed = 0.2" \
-  --elements 300 --speed 0.1 --dt-ratio 0.1 --restart "$ckpt"
-refused "other lattice" "checkpoint '$ckpt' is of another lattice" --elements 300 --speed 0.2 --dt-ratio 0.1 --seed 2 \
-  --restart "$ckpt"
+  --lattice voronoi --elements 300 --speed 0.1 --dt-ratio 0.1 --restart "$ckpt"
+refused "other lattice" "checkpoint '$ckpt' is of another lattice" --lattice voronoi --elements 300 --speed 0.2 \
+  --dt-ratio 0.1 --seed 2 --restart "$ckpt"
 cp "$ckpt" "$work/corrupted.bin"
 size=$(stat -c %s "$work/corrupted.bin")
 printf '\x5a' | dd of="$work/corrupted.bin" bs=1 seek=$((size / 2)) conv=notrunc status=none
