@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
   namespace ex = dbm::examples;
   CLI::App app{"dbm cylinder compression, free or clamped ends (paper 3.3)"};
   ex::common_options opt;
-  ex::add_common_options(app, opt, "results/cylinder_compression", "600 elements at 250 mm/s");
+  ex::add_common_options(app, opt, "results/cylinder_compression", "1700 elements at 250 mm/s");
   ex::cylinder_test_options o;
   o.max_strain = 1e-2;
   ex::add_cylinder_options(app, o);
@@ -49,7 +49,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   ex::apply_lattice_defaults(app, lattice, o, true);
   if (opt.quick && app.count("--speed") == 0) o.speed = 0.25;
-  o.elements = opt.elements > 0 ? opt.elements : (opt.quick ? 600 : 5700);
+  // --quick: the quick tension's 1700 elements, so that the main job's ratio of
+  // the two peaks compares one lattice (250 mm/s: seconds; the peak is higher at
+  // that speed than at the paper's, docs/verification.md section 5).
+  o.elements = opt.elements > 0 ? opt.elements : (opt.quick ? 1700 : 5700);
   o.seed = opt.seed;
   o.program = ex::loading_program::compression;
   try {
