@@ -1,13 +1,15 @@
 #!/usr/bin/python3
 """What the main job reproduced: one table from the runs' summary.json files, against the paper.
 
-usage: summarize_results.py RESULTS_DIR [--readme README.md]   (RESULTS_DIR: scripts/run.sh's results)
+usage: summarize_results.py RESULTS_DIR [--readme README.md] [--doc docs/verification.md]
+       (RESULTS_DIR: scripts/run.sh's results)
 
 Prints the table and writes RESULTS_DIR/summary.md. Each row: the case, the quantity, this run's
 value, the paper's value with its figure or table, the verdict, the largest energy-balance error
 of the run and its plot. A case whose folder is missing is listed as not run. With --readme, the
 README's generated paragraph on the main job's time is rewritten from RESULTS_DIR/main_job.json
-(the runs' wall time, which run.sh writes) and this machine's CPU.
+(the runs' wall time, which run.sh writes) and this machine's CPU; with --doc, the table goes
+between its markers ("main-job") in that document.
 
 Verdicts: "agrees" within the tolerance of the row (below), "does not" outside it, "not
 comparable at this size" where the paper's value is a property of a larger lattice than the run's
@@ -189,11 +191,11 @@ def table(root):
     return rows
 
 
-def markdown(rows):
+def markdown(rows, links=True):
     out = ["| " + " | ".join(HEADER) + " |", "|" + "---|" * len(HEADER)]
     for r in rows:
         cells = list(r)
-        if cells[-1] != "-":
+        if links and cells[-1] != "-":
             cells[-1] = f"[{os.path.basename(cells[-1])}]({cells[-1]})"
         out.append("| " + " | ".join(cells) + " |")
     return "\n".join(out)
@@ -220,10 +222,11 @@ def job_time(root):
 
 
 def main(argv):
-    readme = None
-    if len(argv) == 4 and argv[2] == "--readme":
-        readme = argv[3]
-        argv = argv[:2]
+    targets = {}
+    while len(argv) >= 4 and argv[-2] in ("--readme", "--doc"):
+        targets[argv[-2]] = argv[-1]
+        argv = argv[:-2]
+    readme, doc_path = targets.get("--readme"), targets.get("--doc")
     if len(argv) != 2 or not os.path.isdir(argv[1]):
         sys.exit(__doc__.split("\n\n")[1])
     root = argv[1]
@@ -246,6 +249,9 @@ def main(argv):
             sys.exit(f"summarize_results.py: no {os.path.join(root, 'main_job.json')} to time the README's paragraph")
         begin, end = benchlib.markers("main-job-time", "scripts/summarize_results.py")
         benchlib.write_section(readme, begin, end, took, "")
+    if doc_path:
+        begin, end = benchlib.markers("main-job", "scripts/summarize_results.py")
+        benchlib.write_section(doc_path, begin, end, markdown(rows, links=False) + ("\n\n" + took if took else ""), "")
     print(f"\nThis table, with the energy balance and links to the plots: {os.path.abspath(path)}")
     print(f"Results (CSV, summary.json, PNG, VTK) are in {os.path.abspath(root)}/:")
     for case, _ in CASES + [("specimen", None)]:
