@@ -147,7 +147,8 @@ TEST_CASE("contact: bonded pairs never in the list, every unbonded pair within r
   lt::contact_options o;
   o.skin = 1.0;  // reach 1.5 h: the face diagonals (1.41 h) are in, the axis neighbours are bonded
   lat.enable_contacts(o);
-  const auto& pairs = lat.contacts()->pairs();
+  // A copy: the second enable_contacts below replaces the list.
+  const std::vector<std::pair<int, int>> pairs = lat.contacts()->pairs();
   CHECK(std::is_sorted(pairs.begin(), pairs.end()));
   std::set<std::pair<int, int>> listed(pairs.begin(), pairs.end());
   CHECK(listed.size() == pairs.size());
