@@ -7,6 +7,10 @@
 
 #include <doctest/doctest.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -18,6 +22,15 @@
 #include <type_traits>
 
 namespace dbm_test {
+
+/// The number of OpenMP threads of the next parallel regions (a no-op without OpenMP).
+inline void set_threads(int n) {
+#ifdef _OPENMP
+  omp_set_num_threads(n);
+#else
+  (void)n;
+#endif
+}
 
 /// |actual - expected| <= rel * |expected| + abs, reported with both values.
 #define DBM_CHECK_CLOSE(actual, expected, rel, abs_tol)                                         \

@@ -11,10 +11,6 @@
 #include "grid_lattice.hpp"
 #include "support.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 #include <filesystem>
 #include <set>
 
@@ -31,10 +27,7 @@ lt::material concrete() { return {30e9, 0.2, dbm::make_damage_parameters(60.0, 1
 // Two dumbbells along x: 0-1 and 2-3 bonded, radius h / 2 (a bonded pair just
 // touches), beam radius 0.6 h / 2; 1 and 2 unbonded, centres 2 h + gap apart.
 struct dumbbells {
-  struct site {
-    int i, j;
-    double A_voronoi, radius;
-  };
+  using site = dbm_test::grid_lattice::site;
   std::vector<Eigen::Vector3d> position;
   std::vector<double> mass, inertia, radius;
   std::vector<site> beams;
@@ -366,11 +359,7 @@ TEST_CASE("contact: a packed cylinder compressed past its peak: no interpenetrat
 TEST_CASE("contact: the same bits for 1 and 2 threads on a packed lattice in compression") {
   const auto& s = packed_cylinder();
   auto run = [&](int threads) {
-#ifdef _OPENMP
-    omp_set_num_threads(threads);
-#else
-    (void)threads;
-#endif
+    dbm_test::set_threads(threads);
     lt::integrator<double> lat(s, packed_material());
     lat.set_parallel_threshold(0);
     lt::contact_options o;
@@ -382,9 +371,7 @@ TEST_CASE("contact: the same bits for 1 and 2 threads on a packed lattice in com
     return std::make_tuple(lat.positions(), lat.energy().contact, contacts, lat.contacts()->rebuilds());
   };
   const auto a = run(1), b = run(2);
-#ifdef _OPENMP
-  omp_set_num_threads(2);
-#endif
+  dbm_test::set_threads(2);
   MESSAGE("up to " << std::get<2>(a) << " contacts, " << std::get<3>(a) << " rebuilds");
   CHECK(std::get<2>(a) > 0);
   CHECK(std::get<3>(a) > 1);

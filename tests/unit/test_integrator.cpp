@@ -6,10 +6,6 @@
 #include "grid_lattice.hpp"
 #include "support.hpp"
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 #include <filesystem>
 #include <functional>
 #include <fstream>
@@ -280,11 +276,7 @@ TEST_CASE("a planar scene never moves out of its plane") {
 TEST_CASE("determinism: bit-identical for 1 and 2 threads and from run to run") {
   const dbm_test::grid_lattice g(4, 4, 8);
   auto run = [&](int threads) {
-#ifdef _OPENMP
-    omp_set_num_threads(threads);
-#else
-    (void)threads;
-#endif
+    dbm_test::set_threads(threads);
     dbm::lattice::integrator<double> lat(g, concrete());
     lat.set_parallel_threshold(0);  // a small lattice, but run every loop in parallel
     tension(lat, g, 2.0);
