@@ -12,7 +12,7 @@ With the loop's measured ns per beam, the clock and the pipes' throughputs
 (bench/bench_machine.cpp), it also prints the cycles per beam and how much of them
 the multiply/FMA pipes and the divider would need at their throughput.
 default REGEX: the full model's fused loop in double (update_beams_over<model<15u, ...>,
-fused_loop, true, double, double>), the default loop of an AVX-512 build.
+fused_loop, true, double, double>), the AVX-512 default before 2026-12-25.
 Needs binutils' objdump. docs/performance.md, "What bounds the beam loop, counted".
 """
 import argparse

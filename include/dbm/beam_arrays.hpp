@@ -143,9 +143,8 @@ struct beam_load_arrays {
 /// Both give the same bits compiled without contraction of a * b + c into
 /// FMAs; with it (GCC's default) they round differently where the compiler
 /// contracts across a stage's boundary, at the last bit.  The staged loop is
-/// the faster with damage on both widths (docs/performance.md); default_loop is
-/// staged on AVX2 and fused on AVX-512, where every result of docs/ was
-/// computed, so that those are reproduced to the bit.
+/// the faster with damage on both widths (docs/performance.md), hence
+/// default_loop on both.
 struct fused_loop {};
 /// Skip > 0: the damage stage is skipped, at run time, for every run of Skip
 /// consecutive beams of a block that are all undamaged, free of closure
@@ -158,15 +157,12 @@ struct staged_loop {
   static constexpr std::size_t block = Block;
   static constexpr std::size_t skip = Skip;
 };
-// A program may choose its own: -DDBM_DEFAULT_LOOP='dbm::staged_loop<128>'
-// makes an AVX-512 build's beam loop faster (docs/performance.md, "The staged
-// loop in more loops"), at the price of the last bit.  Set it for every
-// translation unit of the program alike (the integrator's inline functions
-// depend on it).
+// A program may choose its own, e.g. -DDBM_DEFAULT_LOOP=dbm::fused_loop to
+// reproduce results computed with the fused loop to the last bit.  Set it for
+// every translation unit of the program alike (the integrator's inline
+// functions depend on it).
 #if defined(DBM_DEFAULT_LOOP)
 using default_loop = DBM_DEFAULT_LOOP;
-#elif defined(__AVX512F__)
-using default_loop = fused_loop;
 #else
 using default_loop = staged_loop<128>;
 #endif
