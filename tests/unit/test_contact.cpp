@@ -1,8 +1,9 @@
 // Contact between unbonded elements (contact.hpp, integrator::enable_contacts;
 // docs/model.md section 8.7): the law on two spheres, the bounce's energy, the
 // list (bonded pairs never in it, every unbonded pair within reach in it), the
-// half-skin rebuild rule, restart and thread-count bit identity, and a packed
-// cylinder compressed past its peak with and without contacts.
+// half-skin rebuild rule, restart and thread-count bit identity, a packed
+// cylinder compressed past its peak with and without contacts, and the
+// contacts' Coulomb friction with effect::friction.
 #include <dbm/lattice/integrator.hpp>
 #ifdef DBM_TEST_HAVE_SPECIMEN
 #include <dbm/lattice/specimen.hpp>
@@ -125,13 +126,20 @@ TEST_CASE_TEMPLATE("contact: a head-on bounce keeps the energy, no force once ap
   // Velocity Verlet keeps the energy of a smooth potential to O((w dt)^2)
   // without drift: at most about (w dt)^2 / 4 <= (2 x 0.1)^2 / 4 = 1e-2 for
   // dt = 0.1 dt_crit, dt_crit <= 2 / w_max.  The contact force is continuous
-  // where it switches on (zero at delta = 0): no O(dt) jump at onset or exit.
-  // Measured through the bounce 2.6e-4 (double) and 8.2e-4 (float, whose
-  // positions round to 6e-11 m against a 7.8e-7 m overlap) at most, 2.1e-5
-  // and 9.1e-5 once apart; the bounds leave a factor 3 to 5.
+  // where it switches on (zero at delta = 0): no O(dt) jump at onset or exit,
+  // but its kink there leaves, once apart, an error of the same order whose
+  // size depends on where the steps fall against the onset: at most
+  // (w_c dt)^2 / 4, w_c = sqrt(2 k_n / m) the contact's own frequency (about
+  // 8e-4 here).  Measured through the bounce 3.7e-4 (double) and 1.4e-3
+  // (float, whose positions round to 6e-11 m against a 7.8e-7 m overlap) at
+  // most, 3.2e-4 and 1.3e-3 once apart (with 12 contacts in the time step's
+  // bound instead of 11, a dt 4% shorter: 2.1e-5 and 9.1e-5 once apart).
+  const double w_c = std::sqrt(2 * double(lat.contacts()->stiffness(1, 2)) / d.mass[1]);
+  const double kink = 0.25 * std::pow(w_c * double(lat.dt()), 2);
+  MESSAGE("(w_c dt)^2 / 4 = " << kink);
   CHECK(worst < (is_float ? 3e-3 : 1e-3));
-  CHECK(std::abs(E1 - E0) / E0 < (is_float ? 3e-4 : 1e-4));
-  CHECK(std::abs(lat.energy().balance()) / E0 < (is_float ? 3e-4 : 1e-4));
+  CHECK(std::abs(E1 - E0) / E0 < kink + (is_float ? 1e-3 : 0.0));
+  CHECK(std::abs(lat.energy().balance()) / E0 < kink + (is_float ? 1e-3 : 0.0));
 }
 
 TEST_CASE("contact: bonded pairs never in the list, every unbonded pair within reach in it") {
@@ -237,6 +245,138 @@ TEST_CASE("contact: a restart from a checkpoint inside a contact is the uninterr
   lattice c(d, concrete());
   c.save_checkpoint(path);
   CHECK_THROWS_AS(b.load_checkpoint(path), dbm::io_error);
+  std::filesystem::remove(path);
+}
+
+namespace {
+
+using friction_model = dbm::model<fx::damage | fx::closure | fx::friction>;
+
+lt::material with_friction(double mu) {
+  lt::material m = concrete();
+  m.friction = mu;
+  return m;
+}
+
+// The dumbbells pressed by `delta` (1 and 2 overlapping), then 2-3 slid along y
+// at speed v, every dof of both dumbbells imposed: the contact alone loads them.
+template <class T>
+struct sliding_pair {
+  dumbbells d;
+  lt::integrator<T, friction_model> lat;
+  int left = 0, right = 0;
+  sliding_pair(double delta, double mu, double v) : d(-delta), lat(d, with_friction(mu)) {
+    lat.enable_contacts();
+    left = lat.add_group("left", {0, 1});
+    right = lat.add_group("right", {2, 3});
+    for (int k = 0; k < 6; ++k) {
+      lat.impose_velocity(left, dof(k), 0.0);
+      lat.impose_velocity(right, dof(k), k == 1 ? v : 0.0);
+    }
+  }
+};
+
+// The contact's force on element 1 split on the line of centres n: its
+// normal part along -n and its tangential part, the overlap delta now, and n.
+template <class L>
+struct pair_force {
+  Eigen::Vector3d n, tangential;
+  double normal, delta;
+  pair_force(const L& lat, const dumbbells& d) {
+    const Eigen::Vector3d x = (lat.positions()[2] - lat.positions()[1]).template cast<double>();
+    n = x.normalized();
+    delta = d.radius[1] + d.radius[2] - x.norm();
+    const Eigen::Vector3d F = lat.forces()[1].template cast<double>();
+    normal = -F.dot(n);
+    tangential = F - F.dot(n) * n;
+  }
+};
+
+}  // namespace
+
+TEST_CASE_TEMPLATE("contact friction: k_t u while it sticks, mu k_n delta once it slides, and the slide's energy",
+                   T, float, double) {
+  const double delta = 1e-5, mu = 0.5, v = 0.01;
+  sliding_pair<T> p(delta, mu, v);
+  auto& lat = p.lat;
+  using L = decltype(p.lat);
+  REQUIRE(lat.contacts()->friction());
+  const double kn = double(lat.contacts()->stiffness(1, 2)), kt = double(lat.contacts()->tangential_stiffness(1, 2));
+  DBM_CHECK_CLOSE(kt, kn / (2 * 1.2), 1e-6, 0);  // k_n / (2 (1 + nu)), nu = 0.2
+  const bool is_float = std::is_same_v<T, float>;
+  const double tol = is_float ? 2e-3 : 1e-7;
+  // Sticking: the tangential force on element 1 (pair i) is +k_t u along the
+  // slide, u = v t; the normal one k_n delta.
+  lat.run(10);
+  {
+    const pair_force<L> f(lat, p.d);
+    const double u = v * lat.time();
+    REQUIRE(kt * u < mu * kn * f.delta);
+    DBM_CHECK_CLOSE(f.normal, kn * f.delta, tol, 0);
+    DBM_CHECK_CLOSE(f.tangential.y(), kt * u, tol, 0);
+    DBM_CHECK_CLOSE(double((lat.forces()[1] + lat.forces()[2]).norm()), 0.0, 0, kt * u * (is_float ? 1e-6 : 1e-12));
+    // Its torque: the force at the contact point, r - delta / 2 from each centre.
+    const double arm = p.d.radius[1] - 0.5 * f.delta;
+    DBM_CHECK_CLOSE(double(lat.torques()[1].z()), arm * f.tangential.y(), tol, 0);
+    DBM_CHECK_CLOSE(double(lat.torques()[2].z()), arm * f.tangential.y(), tol, 0);
+    CHECK(lat.energy().friction == 0);
+  }
+  // Sliding: the tangential force at the cap mu k_n delta, the slide
+  // dissipating it along the slip, the balance kept.
+  const double t_stick = mu * kn * delta / (kt * v);
+  double worst = 0;
+  while (lat.time() < 3 * t_stick) lat.run(100), worst = std::max(worst, lat.energy().balance_error());
+  const pair_force<L> f(lat, p.d);
+  const double cap = mu * kn * f.delta;
+  DBM_CHECK_CLOSE(f.tangential.norm(), cap, tol, 0);
+  CHECK(f.tangential.y() > 0);
+  DBM_CHECK_CLOSE(lat.energy().contact, 0.5 * kn * f.delta * f.delta + 0.5 * cap * cap / kt, is_float ? 1e-2 : 1e-6, 0);
+  // Slid about 2 t_stick at speed v, at a cap that fell with the overlap (by
+  // (v t)^2 / (2 L), 6% here): between the end's cap and the start's.
+  const double slid = v * (lat.time() - t_stick);
+  CHECK(lat.energy().friction > 0.9 * cap * slid);
+  CHECK(lat.energy().friction < 1.02 * mu * kn * delta * slid);
+  MESSAGE("slid " << slid << " m: dissipated " << lat.energy().friction << " J, cap x slip " << cap * slid
+          << " (end) to " << mu * kn * delta * slid << " (start); balance error " << worst << " at most");
+  CHECK(worst < (is_float ? 1e-2 : 1e-4));
+}
+
+TEST_CASE("contact friction: none out of overlap, none without mu, and the time step shortened by it") {
+  // Apart: no force, no slip, whatever the sliding.
+  sliding_pair<double> apart(-0.05e-3, 0.5, 0.01);
+  apart.lat.run(50);
+  CHECK(apart.lat.forces()[1].norm() == 0);
+  CHECK(apart.lat.energy().friction == 0);
+  // mu = 0 with effect::friction: the frictionless contact, and its time step.
+  sliding_pair<double> zero(1e-5, 0.0, 0.01);
+  const dumbbells d(-1e-5);
+  lt::integrator<double, dbm::model<fx::damage | fx::closure>> plain(d, concrete());
+  plain.enable_contacts();
+  CHECK_FALSE(zero.lat.contacts()->friction());
+  CHECK(zero.lat.dt_crit() == plain.dt_crit());
+  zero.lat.run(20);
+  CHECK(pair_force<decltype(zero.lat)>(zero.lat, zero.d).tangential.norm() <
+        1e-12 * pair_force<decltype(zero.lat)>(zero.lat, zero.d).normal);
+  sliding_pair<double> rough(1e-5, 0.5, 0.01);
+  CHECK(rough.lat.dt_crit() < zero.lat.dt_crit());  // the tangential spring enters the bound
+}
+
+TEST_CASE("contact friction: a restart while sliding is the uninterrupted run, bit for bit") {
+  const std::string path = (std::filesystem::temp_directory_path() / "dbm_test_contact_friction.ckpt").string();
+  sliding_pair<double> a(1e-5, 0.5, 0.01);
+  while (a.lat.energy().friction == 0) a.lat.run(100);  // sliding
+  a.lat.save_checkpoint(path);
+  a.lat.run(300);
+  sliding_pair<double> b(1e-5, 0.5, 0.01);
+  b.lat.load_checkpoint(path);
+  b.lat.run(300);
+  CHECK(b.lat.energy().friction > 0);
+  CHECK(a.lat.energy().friction == b.lat.energy().friction);
+  CHECK(a.lat.energy().contact == b.lat.energy().contact);
+  for (int i = 0; i < 4; ++i) REQUIRE(a.lat.forces()[i] == b.lat.forces()[i]);
+  // A frictionless integrator refuses the friction state it cannot carry.
+  sliding_pair<double> c(1e-5, 0.0, 0.01);
+  CHECK_THROWS_AS(c.lat.load_checkpoint(path), dbm::io_error);
   std::filesystem::remove(path);
 }
 
@@ -356,26 +496,40 @@ TEST_CASE("contact: a packed cylinder compressed past its peak: no interpenetrat
   CHECK(lt::balance_holds(on.worst_balance));
 }
 
-TEST_CASE("contact: the same bits for 1 and 2 threads on a packed lattice in compression") {
+TEST_CASE_TEMPLATE("contact: the same bits for 1 and 2 threads on a packed lattice in compression", M,
+                   dbm::model<>, dbm::model<fx::all | fx::friction>) {
   const auto& s = packed_cylinder();
+  const double mu = M::friction ? 0.5 : 0.0;
   auto run = [&](int threads) {
     dbm_test::set_threads(threads);
-    lt::integrator<double> lat(s, packed_material());
+    lt::material m = packed_material();
+    m.friction = mu;
+    lt::integrator<double, M> lat(s, m);
     lat.set_parallel_threshold(0);
     lt::contact_options o;
     o.skin = 0.05;  // a short skin: many rebuilds along the run
     lat.enable_contacts(o);
     compress(lat, s, 2.0);  // to a strain of 1%, past the peak (0.23%) into the collapse
     int contacts = 0;
-    for (int k = 0; k < 200; ++k) lat.run(50), contacts = std::max(contacts, lat.contact_count());
-    return std::make_tuple(lat.positions(), lat.energy().contact, contacts, lat.contacts()->rebuilds());
+    double worst = 0;
+    for (int k = 0; k < 200; ++k) {
+      lat.run(50), contacts = std::max(contacts, lat.contact_count());
+      worst = std::max(worst, lat.energy().balance_error());
+    }
+    return std::make_tuple(lat.positions(), lat.energy().contact, contacts, lat.contacts()->rebuilds(),
+                           lat.contacts()->dissipated_friction(), worst);
   };
   const auto a = run(1), b = run(2);
   dbm_test::set_threads(2);
-  MESSAGE("up to " << std::get<2>(a) << " contacts, " << std::get<3>(a) << " rebuilds");
+  MESSAGE("mu " << mu << ": up to " << std::get<2>(a) << " contacts, " << std::get<3>(a) << " rebuilds, "
+          << std::get<4>(a) << " J dissipated by the contacts' friction, balance error " << std::get<5>(a)
+          << " at most");
   CHECK(std::get<2>(a) > 0);
   CHECK(std::get<3>(a) > 1);
   for (std::size_t i = 0; i < std::get<0>(a).size(); ++i) REQUIRE(std::get<0>(a)[i] == std::get<0>(b)[i]);
   CHECK(std::get<1>(a) == std::get<1>(b));
+  CHECK(std::get<4>(a) == std::get<4>(b));
+  CHECK((std::get<4>(a) > 0) == (mu > 0));  // the slides dissipate, across rebuilds
+  CHECK(lt::balance_holds(std::get<5>(a)));
 }
 #endif

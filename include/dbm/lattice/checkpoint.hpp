@@ -30,8 +30,9 @@ namespace checkpoint {
 /// default closure's onset state; 4: the dissipation split's booking, and the
 /// caller's part (integrator::set_checkpoint's extension) after the lattice's;
 /// 5: the energies hold the contacts' (the cylinder harness's curve points with
-/// them, and the unbonded pairs' overlaps).
-inline constexpr std::uint32_t version = 5;
+/// them, and the unbonded pairs' overlaps); 6: the contacts' tangential springs
+/// and friction dissipation (contact_list::slips), after the groups.
+inline constexpr std::uint32_t version = 6;
 inline constexpr char magic[8] = {'D', 'B', 'M', 'C', 'K', 'P', 'T', '\0'};
 
 /// FNV-1a, 64 bits.

@@ -23,6 +23,23 @@
 // invented; the beam section follows from the two radii alone and gives the
 // stiffness a broken bond's contact would have on its own section.
 //
+// Friction (set_friction; the integrator's with effect::friction and mu > 0):
+// the closed faces' Coulomb law (friction.hpp) at the contact point, an
+// elastic-slip spring with a cap:
+//   - the tangential displacement u of the contact point: its relative
+//     velocity's tangential part, (v_j + w_j x a_j) - (v_i + w_i x a_i) minus
+//     its normal component, a_i = (r_i - delta / 2) n, a_j = -(r_j - delta / 2) n,
+//     integrated over the step (u is carried in the list: rotated onto the
+//     new tangent plane at its length, so that rotation stores nothing);
+//   - F_t = -k_t u on j (+k_t u on i), k_t = k_n / (2 (1 + nu)) (the faces'
+//     G0 / E0), and the torques a x F_t on each element;
+//   - the cap |F_t| <= mu k_n delta by a return mapping: above it u is shortened
+//     to the cap, and the slide dissipates mu k_n delta |du|;
+//   - a pair out of overlap has u = 0 (a contact starts unstretched).
+// Energy stored: k_t |u|^2 / 2 per pair; dissipated: booked apart (friction).
+// u is the only state of a pair that is not derived: it survives rebuilds
+// (pairs merged by (i, j)) and checkpoints (slips / set_slips).
+//
 // Determinism: per-pair forces in the list's order, then per element the sum
 // over its pair ends in increasing pair order (only the pairs in overlap
 // count, so the result does not depend on when the list was rebuilt): the
@@ -49,9 +66,10 @@ struct contact_options {
   /// over the lattice's beams of radius / ((R_i + R_j) / 2), i.e. the r_mu
   /// the specimen builder gave them.
   double r_mu = 0;
-  /// Contacts per element counted in the stable time step's bound, each at the
-  /// stiffest partner (largest radius) and the lightest mass of the lattice:
-  /// 12, the kissing number of equal spheres.
+  /// The most neighbours an element touches, bonded or not (12, the kissing
+  /// number of equal spheres): the stable time step's bound counts this many
+  /// less the element's beams as contacts, each at the stiffest partner
+  /// (largest radius) and the lightest mass of the lattice.
   int neighbours = 12;
 };
 
@@ -112,6 +130,44 @@ public:
   T skin() const { return skin_; }
   T stiffness(int i, int j) const { return k_factor_ * (radius_[std::size_t(i)] + radius_[std::size_t(j)]); }
 
+  /// Coulomb friction at the contacts: coefficient mu (0: none) and k_t / k_n.
+  void set_friction(T mu, T tangential_over_normal) {
+    mu_ = mu;
+    kt_over_kn_ = tangential_over_normal;
+    slip_.assign(pairs_.size(), vec::Zero());
+    step_dissipation_.assign(pairs_.size(), 0.0);
+    torque_i_.assign(pairs_.size(), vec::Zero());
+    torque_j_.assign(pairs_.size(), vec::Zero());
+  }
+  bool friction() const { return mu_ > T(0); }
+  T friction_coefficient() const { return mu_; }
+  T tangential_stiffness(int i, int j) const { return kt_over_kn_ * stiffness(i, j); }
+  /// The energy the slides have dissipated since the list was made (J).
+  double dissipated_friction() const { return dissipated_; }
+  /// Pair k's tangential spring u (m; zero without friction or out of overlap).
+  vec slip(std::size_t k) const { return friction() ? slip_[k] : vec::Zero(); }
+  /// The pairs with a stretched tangential spring, (i, j, u): a checkpoint's part.
+  std::vector<std::pair<std::pair<int, int>, vec>> slips() const {
+    std::vector<std::pair<std::pair<int, int>, vec>> out;
+    if (friction())
+      for (std::size_t k = 0; k < pairs_.size(); ++k)
+        if (slip_[k] != vec::Zero()) out.emplace_back(pairs_[k], slip_[k]);
+    return out;
+  }
+  /// Restores slips() and the dissipated energy after a rebuild at the same
+  /// positions; false if a pair is not in the list.
+  bool set_slips(const std::vector<std::pair<std::pair<int, int>, vec>>& s, double dissipated) {
+    dissipated_ = dissipated;
+    if (!friction()) return s.empty();
+    std::fill(slip_.begin(), slip_.end(), vec::Zero());
+    for (const auto& e : s) {
+      const auto it = std::lower_bound(pairs_.begin(), pairs_.end(), e.first);
+      if (it == pairs_.end() || *it != e.first) return false;
+      slip_[std::size_t(it - pairs_.begin())] = e.second;
+    }
+    return true;
+  }
+
   /// Rebuilds the list if an element moved more than half the skin since the
   /// last build (or there was none); true if it did.
   bool update(const std::vector<vec>& x, [[maybe_unused]] int parallel_threshold) {
@@ -134,6 +190,7 @@ public:
     ++rebuilds_;
     built_ = true;
     std::copy(x.begin(), x.end(), reference_.begin());
+    if (friction()) old_pairs_.swap(pairs_);
     pairs_.clear();
     if (n == 0) return;
     vec lo = x[0], hi = x[0];
@@ -185,6 +242,7 @@ public:
           }
     }
     std::sort(pairs_.begin(), pairs_.end());
+    if (friction()) carry_slips();
     // Per element, its pair ends in increasing pair order: the gather's fixed order.
     std::fill(end_offset_.begin(), end_offset_.end(), 0);
     for (const auto& pr : pairs_) ++end_offset_[std::size_t(pr.first) + 1], ++end_offset_[std::size_t(pr.second) + 1];
@@ -197,6 +255,11 @@ public:
     }
     force_.resize(pairs_.size());
     active_.resize(pairs_.size());
+    if (friction()) {
+      torque_i_.resize(pairs_.size());
+      torque_j_.resize(pairs_.size());
+      step_dissipation_.resize(pairs_.size());
+    }
   }
 
   /// Every listed pair's force on its element j (element i gets minus it).
@@ -217,14 +280,66 @@ public:
     }
   }
 
+  /// compute() with friction: v, w the elements' velocities and angular
+  /// velocities over the step just taken (the half-step ones of velocity
+  /// Verlet), dt its length (0: no sliding, as at set-up).  The slides'
+  /// dissipation is summed in pair order.
+  void compute(const std::vector<vec>& x, const std::vector<vec>& v, const std::vector<vec>& w, T dt,
+               [[maybe_unused]] int parallel_threshold) {
+    if (!friction()) return compute(x, parallel_threshold);
+    const int np = int(pairs_.size());
+#pragma omp parallel for schedule(static) if (np >= parallel_threshold)
+    for (int k = 0; k < np; ++k) {
+      const std::size_t kk = std::size_t(k);
+      const int i = pairs_[kk].first, j = pairs_[kk].second;
+      const vec d = x[std::size_t(j)] - x[std::size_t(i)];
+      const T ri = radius_[std::size_t(i)], rj = radius_[std::size_t(j)], sum = ri + rj;
+      const T dist2 = d.squaredNorm();
+      const bool on = dist2 < sum * sum;
+      active_[kk] = on;
+      step_dissipation_[kk] = 0;
+      if (!on) {
+        slip_[kk] = vec::Zero();
+        continue;
+      }
+      const T dist = std::sqrt(dist2), delta = sum - dist, kn = k_factor_ * sum;
+      const vec n = d / dist;
+      const vec ai = (ri - T(0.5) * delta) * n, aj = -(rj - T(0.5) * delta) * n;
+      const vec vr = (v[std::size_t(j)] + w[std::size_t(j)].cross(aj)) - (v[std::size_t(i)] + w[std::size_t(i)].cross(ai));
+      // The spring kept from the last step, turned onto this step's tangent plane.
+      vec u = slip_[kk];
+      const T len = u.norm();
+      u -= u.dot(n) * n;
+      const T turned = u.norm();
+      if (turned > T(0)) u *= len / turned;
+      u += dt * (vr - vr.dot(n) * n);
+      const T kt = kt_over_kn_ * kn, cap = mu_ * kn * delta, trial = kt * u.norm();
+      if (trial > cap) {
+        const vec shorter = (cap / trial) * u;
+        step_dissipation_[kk] = double(cap) * double((u - shorter).norm());
+        u = shorter;
+      }
+      slip_[kk] = u;
+      const vec Ft = -kt * u;  // on j
+      force_[kk] = (kn * delta) * n + Ft;
+      torque_j_[kk] = aj.cross(Ft);
+      torque_i_[kk] = ai.cross(-Ft);
+    }
+    double sum = 0;
+    for (int k = 0; k < np; ++k) sum += step_dissipation_[std::size_t(k)];
+    dissipated_ += sum;
+  }
+
   /// Adds to f[i] the sum of element i's pair forces in overlap, in its fixed
-  /// order.  Returns false if one of the sums is not finite.
-  bool add_forces(std::vector<vec>& f, [[maybe_unused]] int parallel_threshold) const {
+  /// order, and with friction to m[i] their torques.  Returns false if one of
+  /// the sums is not finite.
+  bool add_forces(std::vector<vec>& f, std::vector<vec>& m, [[maybe_unused]] int parallel_threshold) const {
     const int n = element_count();
+    const bool fr = friction();
     bool finite = true;
 #pragma omp parallel for schedule(static) reduction(&& : finite) if (n >= parallel_threshold)
     for (int i = 0; i < n; ++i) {
-      vec F = vec::Zero();
+      vec F = vec::Zero(), M = vec::Zero();
       bool any = false;
       for (int s = end_offset_[std::size_t(i)]; s < end_offset_[std::size_t(i) + 1]; ++s) {
         const int e = ends_[std::size_t(s)], k = e >> 1;
@@ -232,10 +347,15 @@ public:
         any = true;
         if (e & 1) F += force_[std::size_t(k)];
         else F -= force_[std::size_t(k)];
+        if (fr) M += (e & 1) ? torque_j_[std::size_t(k)] : torque_i_[std::size_t(k)];
       }
       if (any) {
         f[std::size_t(i)] += F;
         finite = finite && F.allFinite();
+        if (fr) {
+          m[std::size_t(i)] += M;
+          finite = finite && M.allFinite();
+        }
       }
     }
     return finite;
@@ -246,12 +366,15 @@ public:
     const int i = pairs_[k].first, j = pairs_[k].second;
     return radius_[std::size_t(i)] + radius_[std::size_t(j)] - (x[std::size_t(j)] - x[std::size_t(i)]).norm();
   }
-  /// The energy the springs store at x: sum of k_n delta^2 / 2.
+  /// The energy the springs store at x: sum of k_n delta^2 / 2, and with
+  /// friction k_t |u|^2 / 2.
   double energy(const std::vector<vec>& x) const {
     double e = 0;
     for (std::size_t k = 0; k < pairs_.size(); ++k) {
       const T delta = overlap(x, k);
       if (delta > T(0)) e += 0.5 * double(stiffness(pairs_[k].first, pairs_[k].second)) * double(delta) * double(delta);
+      if (friction())
+        e += 0.5 * double(tangential_stiffness(pairs_[k].first, pairs_[k].second)) * double(slip_[k].squaredNorm());
     }
     return e;
   }
@@ -265,8 +388,25 @@ public:
   }
 
 private:
+  // After a rebuild: each pair of the new list gets its slip from the old one
+  // (both sorted by (i, j)); a contact pair is always within reach, so none is lost.
+  void carry_slips() {
+    std::vector<vec> carried(pairs_.size(), vec::Zero());
+    std::size_t o = 0;
+    for (std::size_t k = 0; k < pairs_.size(); ++k) {
+      while (o < old_pairs_.size() && old_pairs_[o] < pairs_[k]) ++o;
+      if (o < old_pairs_.size() && old_pairs_[o] == pairs_[k]) carried[k] = slip_[o];
+    }
+    slip_.swap(carried);
+  }
+
   std::vector<T> radius_;
   T skin_{0}, k_factor_{0}, r_max_{0};
+  T mu_{0}, kt_over_kn_{0};
+  std::vector<vec> slip_, torque_i_, torque_j_;  ///< friction only: pair k's u, its torques on i and j
+  std::vector<double> step_dissipation_;
+  std::vector<std::pair<int, int>> old_pairs_;  ///< friction only: the list before the rebuild
+  double dissipated_ = 0;
   double r_mean_ = 0;
   std::vector<int> bond_offset_, bond_j_;  ///< per element i, its bonded j > i, sorted
   std::vector<vec> reference_;             ///< positions at the last build

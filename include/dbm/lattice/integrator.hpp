@@ -177,6 +177,7 @@ public:
     dt_ratio_ = dt_ratio;
     E0_ = m.E0;
     nu_ = m.nu;
+    friction_mu_ = m.friction;
     require_friction_coefficient(m.friction);
     if (m.friction != 0.0 && !Model::friction)
       throw parameter_error("friction coefficient mu", m.friction,
@@ -314,14 +315,15 @@ public:
 
   // ---- contacts of unbonded elements (docs/model.md section 8.7) -------------------
 
-  /// Switches on the frictionless contact of elements that share no beam
-  /// (contact.hpp): a Verlet list over a cell grid, k_n = E_mu pi r_c^2 /
-  /// (r_i + r_j).  Before the first step only (it changes dt: each element's
-  /// translation rows of the time step's bound get o.neighbours contacts at
-  /// the stiffest partner and the lightest mass, k_n / m_i + k_n / sqrt(m_i
-  /// m_min) each, and dt = dt_ratio x the new dt_crit).  Needs the element
-  /// radii (a specimen with `radius`).  Off, the step does not touch them.
-  /// A restart enables them on the new integrator, then calls load_checkpoint.
+  /// Switches on the contact of elements that share no beam (contact.hpp): a
+  /// Verlet list over a cell grid, k_n = E_mu pi r_c^2 / (r_i + r_j);
+  /// frictionless, or with effect::friction and mu > 0 the faces' Coulomb law
+  /// at the contact point (k_t = k_n / (2 (1 + nu))).  Before the first step
+  /// only (it changes dt: each element's rows of the time step's bound get
+  /// o.neighbours less its beams contacts at the stiffest partner and the
+  /// lightest mass and inertia, and dt = dt_ratio x the new dt_crit).  Needs the element radii
+  /// (a specimen with `radius`).  Off, the step does not touch them.  A
+  /// restart enables them on the new integrator, then calls load_checkpoint.
   void enable_contacts(const contact_options& o = {}) {
     if (steps_ != 0) throw parameter_error("contacts enabled at step", double(steps_), "0 (before the first step)");
     if (radius_.size() != position_.size())
@@ -346,20 +348,39 @@ public:
     const double before = contacts_ ? contacts_->energy(position_) : 0.0;
     contacts_ = std::make_unique<contact_list<T>>(radius_, bonds, T(o.skin * r_mean), T(k_factor));
     contact_r_mu_ = r_mu;
-    double r_max = 0, m_min = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < element_count(); ++i)
-      r_max = std::max(r_max, double(radius_[i])), m_min = std::min(m_min, double(mass_[i]));
-    std::vector<double> rows(position_.size());
+    const bool friction = Model::friction && friction_mu_ > 0;
+    const double kt_over_kn = 1 / (2 * (1 + nu_));
+    if (friction) contacts_->set_friction(T(friction_mu_), T(kt_over_kn));
+    double r_max = 0, m_min = std::numeric_limits<double>::infinity(), I_min = m_min;
     for (int i = 0; i < element_count(); ++i) {
-      const double k = k_factor * (double(radius_[i]) + r_max), m = double(mass_[i]);
-      rows[i] = o.neighbours * (k / m + k / std::sqrt(m * m_min));
+      r_max = std::max(r_max, double(radius_[i])), m_min = std::min(m_min, double(mass_[i]));
+      I_min = std::min(I_min, double(inertia_[i]));
     }
-    dt_crit_ = T(critical_time_step(beams_, mass_, inertia_, E0_, nu_, Model::closure, rows));
+    // An element touches at most o.neighbours others; those it is bonded to
+    // act through their beams, already in the bound (and at least as stiff:
+    // the closure's face), so at most o.neighbours - (its beams) are contacts.
+    std::vector<int> bonded(position_.size(), 0);
+    for (const auto& b : beams_) ++bonded[b.bond.i], ++bonded[b.bond.j];
+    // Gershgorin rows of one contact at the stiffest partner: the normal spring
+    // on the translations; with friction the tangential one too, with its lever
+    // arms (at most the radii) coupling translations and rotations.
+    std::vector<double> rows(position_.size()), rows_r(friction ? position_.size() : 0);
+    for (int i = 0; i < element_count(); ++i) {
+      const double k = k_factor * (double(radius_[i]) + r_max), m = double(mass_[i]), I = double(inertia_[i]);
+      const double kt = friction ? kt_over_kn * k : 0, a = double(radius_[i]);
+      const int contacts = std::max(0, o.neighbours - bonded[i]);
+      rows[i] = contacts * ((k + kt) / m + (k + kt) / std::sqrt(m * m_min) + kt * a / std::sqrt(m * I) +
+                            kt * r_max / std::sqrt(m * I_min));
+      if (friction)
+        rows_r[i] = contacts * (kt * a * a / I + kt * a * r_max / std::sqrt(I * I_min) + kt * a / std::sqrt(I * m) +
+                                kt * a / std::sqrt(I * m_min));
+    }
+    dt_crit_ = T(critical_time_step(beams_, mass_, inertia_, E0_, nu_, Model::closure, rows, rows_r));
     dt_ = T(dt_ratio_) * dt_crit_;
     // The beams' gather again from their last loads (a call before may have
-    // added other contacts), then the contacts.
+    // added other contacts), then the contacts (no sliding at set-up).
     gather_phase();
-    contact_phase();
+    contact_phase(T(0));
     initial_energy_ += contacts_->energy(position_) - before;
   }
   bool contacts_enabled() const { return bool(contacts_); }
@@ -446,6 +467,14 @@ public:
       w.raw(g.current.data(), sizeof g.current);
       w.raw(g.displacement.data(), sizeof g.displacement);
     }
+    // The contacts' state that is not derived: their tangential springs (friction).
+    const auto slips = contacts_ ? contacts_->slips() : decltype(contacts_->slips()){};
+    w.value(std::uint64_t(slips.size()));
+    for (const auto& e : slips) {
+      w.value(std::int32_t(e.first.first)), w.value(std::int32_t(e.first.second));
+      w.raw(e.second.data(), 3 * sizeof(T));
+    }
+    w.value(contacts_ ? contacts_->dissipated_friction() : 0.0);
     // The caller's part, framed by its size.
     checkpoint::writer ext;
     if (extension) extension(ext);
@@ -466,11 +495,33 @@ public:
     // The file's own checks first (checkpoint.hpp), then whether it is this lattice's.
     const std::string payload = checkpoint::read_file(path);
     const std::string about = checkpoint::about(path);
-    const std::size_t own = payload_size();
+    const std::size_t fixed = payload_size(), slip_size = 8 + 3 * sizeof(T);
     if (payload.size() < 4 + 4 * 8)
       throw dbm::io_error(about + "has a payload of " + std::to_string(payload.size()) +
                           " bytes, shorter than its header");
     checkpoint::reader r{payload};
+    // The contacts' part has a size of its own, between the lattice's and the caller's.
+    std::uint64_t slip_count = 0;
+    if (payload.size() >= fixed + 8) slip_count = checkpoint::reader{payload, fixed}.value<std::uint64_t>();
+    if (slip_count > (payload.size() - fixed) / slip_size)
+      throw dbm::io_error(about + "holds " + std::to_string(slip_count) + " contact springs in " +
+                          std::to_string(payload.size()) + " bytes");
+    const std::size_t own = fixed + 8 + std::size_t(slip_count) * slip_size + 8;
+    std::vector<std::pair<std::pair<int, int>, vec3<T>>> slips;
+    double contact_friction = 0;
+    if (payload.size() >= own) {
+      checkpoint::reader c{payload, fixed + 8};
+      slips.resize(std::size_t(slip_count));
+      for (auto& e : slips) {
+        e.first.first = c.value<std::int32_t>(), e.first.second = c.value<std::int32_t>();
+        c.raw(e.second.data(), 3 * sizeof(T));
+      }
+      contact_friction = c.value<double>();
+    }
+    const bool contact_friction_here = contacts_ && contacts_->friction();
+    if ((!slips.empty() || contact_friction != 0) && !contact_friction_here)
+      throw dbm::io_error(about + "holds the friction state of contacts (" + std::to_string(slips.size()) +
+                          " springs), which this integrator has " + (contacts_ ? "without friction" : "off"));
     const auto scalar_size = r.value<std::uint32_t>();
     const auto ne = r.value<std::uint64_t>(), nb = r.value<std::uint64_t>(), ng = r.value<std::uint64_t>(),
                fp = r.value<std::uint64_t>();
@@ -522,6 +573,8 @@ public:
       r.raw(g.current.data(), sizeof g.current);
       r.raw(g.displacement.data(), sizeof g.displacement);
     }
+    if (contacts_ && !contacts_->set_slips(slips, contact_friction))
+      throw dbm::io_error(about + "holds contact springs of pairs that are not within reach here");
     checkpoint_step_ = steps_;
   }
 
@@ -582,7 +635,7 @@ public:
     e.dissipated = dis_I + dis_II;
     e.dissipated_mode_I = dis_I;
     e.dissipated_mode_II = dis_II;
-    e.friction = fric;
+    e.friction = fric + (contacts_ ? contacts_->dissipated_friction() : 0.0);
     e.contact = contacts_ ? contacts_->energy(position_) : 0.0;
     e.dissipation_split = split_;
     e.damping = damping_work_;
@@ -886,16 +939,17 @@ private:
     if constexpr (Model::damage)
       if (split_.on) book_dissipation_split();
     gather_phase();
-    if (contacts_) contact_phase();
+    if (contacts_) contact_phase(dt_);
   }
 
-  /// The contacts of unbonded elements, added to the beams' gather.
-  void contact_phase() {
+  /// The contacts of unbonded elements, added to the beams' gather; dt: the
+  /// step just taken (its sliding, with friction).
+  void contact_phase(T dt) {
     contacts_->update(position_, parallel_threshold_);
-    contacts_->compute(position_, parallel_threshold_);
-    if (!contacts_->add_forces(force_, parallel_threshold_)) {
+    contacts_->compute(position_, velocity_, omega_, dt, parallel_threshold_);
+    if (!contacts_->add_forces(force_, torque_, parallel_threshold_)) {
       int e = 0;
-      while (e + 1 < element_count() && force_[e].allFinite()) ++e;
+      while (e + 1 < element_count() && force_[e].allFinite() && torque_[e].allFinite()) ++e;
       std::ostringstream os;
       os.precision(17);
       os << "dbm: non-finite contact force at step " << steps_ + 1 << " (time " << time_ << "): element " << e
@@ -1010,7 +1064,7 @@ private:
   checkpoint_writer checkpoint_extension_;
   int parallel_threshold_ = 2048;
   int raised_beams_ = 0;
-  double dt_ratio_ = 0.1, E0_ = 0, nu_ = 0, contact_r_mu_ = 0;
+  double dt_ratio_ = 0.1, E0_ = 0, nu_ = 0, contact_r_mu_ = 0, friction_mu_ = 0;
   std::vector<T> radius_;                            ///< element radii, when the specimen has them
   std::unique_ptr<contact_list<T>> contacts_;        ///< null: contacts off
   energies::split split_;        ///< set_dissipation_split's booking

@@ -18,13 +18,14 @@ namespace lattice {
 /// two elements whatever its direction, so the bound is never optimistic.
 /// Velocity Verlet is stable for dt < dt_crit.  With closure a contact pair
 /// can be as stiff as E0 A_voronoi / L0, which then replaces E0 A.  Computed
-/// in double for any scalar T of the lattice.  extra_rows, when not empty,
-/// adds to each element's translation rows (the contacts of unbonded elements:
-/// integrator::enable_contacts).
+/// in double for any scalar T of the lattice.  extra_rows and
+/// extra_rotation_rows, when not empty, add to each element's translation and
+/// rotation rows (the contacts of unbonded elements: integrator::enable_contacts).
 template <class B, class T>
 double critical_time_step(const std::vector<damaging_beam<B>>& beams, const std::vector<T>& mass,
                           const std::vector<T>& inertia, double E0, double nu, bool closure,
-                          const std::vector<double>& extra_rows = {}) {
+                          const std::vector<double>& extra_rows = {},
+                          const std::vector<double>& extra_rotation_rows = {}) {
   const std::size_t n = mass.size();
   std::vector<double> row_t(n, 0.0), row_r(n, 0.0);
   const double G = E0 / (2 * (1 + nu));
@@ -47,6 +48,8 @@ double critical_time_step(const std::vector<damaging_beam<B>>& beams, const std:
   }
   if (!extra_rows.empty())
     for (std::size_t i = 0; i < n; ++i) row_t[i] += extra_rows[i];
+  if (!extra_rotation_rows.empty())
+    for (std::size_t i = 0; i < n; ++i) row_r[i] += extra_rotation_rows[i];
   double lambda = 0;
   for (std::size_t i = 0; i < n; ++i) lambda = std::max({lambda, row_t[i], row_r[i]});
   return 2.0 / std::sqrt(lambda);
