@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
   ex::add_lattice_options(app, lattice);
   ex::add_lattice_run_options(app, lattice);
   CLI11_PARSE(app, argc, argv);
-  ex::apply_lattice_defaults(app, lattice, o, false);
+  ex::apply_lattice_defaults(app, lattice, o);
   if (opt.quick) {
     if (app.count("--sizes") == 0) sizes = {600, 1700};
     if (app.count("--seeds") == 0) seeds = 2;

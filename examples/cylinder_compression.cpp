@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   ex::add_effects_option(app, effects);
   ex::add_friction_option(app, o.friction);
   CLI11_PARSE(app, argc, argv);
-  ex::apply_lattice_defaults(app, lattice, o, true);
+  ex::apply_lattice_defaults(app, lattice, o);
   if (opt.quick && app.count("--speed") == 0) o.speed = 0.25;
   // --quick: the quick tension's 1700 elements, so that the main job's ratio of
   // the two peaks compares one lattice (250 mm/s: seconds; the peak is higher at

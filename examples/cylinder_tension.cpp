@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
   dbm::examples::add_effects_option(app, effects);
   dbm::examples::add_friction_option(app, o.friction);
   CLI11_PARSE(app, argc, argv);
-  dbm::examples::apply_lattice_defaults(app, lattice, o, false);
+  dbm::examples::apply_lattice_defaults(app, lattice, o);
   if (opt.quick && app.count("--speed") == 0) o.speed = 0.05;
   try {
     namespace fx = dbm::effect;

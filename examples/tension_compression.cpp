@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
   ex::add_lattice_options(app, lattice);
   ex::add_lattice_run_options(app, lattice);
   CLI11_PARSE(app, argc, argv);
-  ex::apply_lattice_defaults(app, lattice, o, true);
+  ex::apply_lattice_defaults(app, lattice, o);
   if (opt.quick && app.count("--speed") == 0) o.speed = 0.05;
   // Without closure the compressive leg runs to -max_strain: shorter in a quick run.
   if (opt.quick && app.count("--max-strain") == 0) o.max_strain = 1.2e-3;

@@ -122,9 +122,10 @@ inline void add_lattice_run_options(CLI::App& app, lattice_cli_options& l) {
                  "beyond (m; 0: off; default 0.005 on the packed lattice, 0 on the Voronoi one)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--contacts", l.contacts,
-                 "contact between elements that share no beam (frictionless, docs/model.md section 8.7): on, "
-                 "off, or default (on in compression and tension-unloading-compression, off in tension, whose "
-                 "unbonded pairs do not close; the overlaps are measured either way)")
+                 "contact between elements that share no beam (docs/model.md section 8.7; frictionless, or with "
+                 "--friction the faces' Coulomb law): on, off, or default (on on the packed lattice, in every "
+                 "scene: in tension too, broken parts that turn meet; off on the Voronoi lattice, whose documented "
+                 "results were computed without; the overlaps are measured either way)")
       ->capture_default_str()->check(CLI::IsMember({"default", "on", "off"}));
 }
 
@@ -136,18 +137,18 @@ inline constexpr double default_protected_ends = 0.005;
 /// The paper's macro elastic targets (Table 3), which the calibration at set-up reaches.
 inline constexpr double E_M_target = 39.4e9, nu_M_target = 0.2;
 
-/// The lattice's defaults after parsing: on the packed lattice, protected end
-/// layers unless --protected-ends was given, and E_mu and r_mu calibrated on
+/// The lattice's defaults after parsing: on the packed lattice, contacts
+/// unless --contacts off, protected end layers unless --protected-ends was
+/// given, and E_mu and r_mu calibrated on
 /// each specimen at set-up unless one of them was given (E_mu changes by 10%
 /// from 1700 to 13000 elements and by 5% between seeds at 5700: a constant
 /// would miss E_M by that much; the calibration costs a few static solves,
 /// seconds at 5700 elements, docs/lattice.md "Calibration"). The Voronoi
 /// lattice keeps cylinder_test_options' constants, with which its documented
 /// results were computed.
-inline void apply_lattice_defaults(const CLI::App& app, lattice_cli_options& l, cylinder_test_options& o,
-                                   bool contacts_by_default) {
+inline void apply_lattice_defaults(const CLI::App& app, lattice_cli_options& l, cylinder_test_options& o) {
   const bool packed = l.lattice == "packed";
-  o.contacts = l.contacts == "on" || (l.contacts == "default" && contacts_by_default);
+  o.contacts = l.contacts == "on" || (l.contacts == "default" && packed);
   o.protected_ends = l.protected_ends >= 0 ? l.protected_ends : (packed ? default_protected_ends : 0.0);
   l.calibrate = packed && app.count("--E-mu") == 0 && app.count("--r-mu") == 0;
 }
@@ -237,6 +238,7 @@ inline void set_cylinder_summary(summary& sum, const cylinder_test_options& o, c
   sum.set("energy_balance_holds", report_energy_balance(r.max_energy_error));
   sum.set("run_wall_s", r.wall_s);
   sum.set("contacts", nlohmann::json{{"on", o.contacts},
+                                     {"friction", o.contacts && o.friction > 0},
                                      {"largest_overlap_mean_radii", r.largest_contact_overlap},
                                      {"at_peak", {{"pairs", r.contacts_at_peak},
                                                   {"largest_overlap_mean_radii", r.contact_overlap_at_peak}}},
