@@ -16,6 +16,7 @@ SCRIPTS = Path(sys.argv.pop(1) if len(sys.argv) > 1 else Path(__file__).resolve(
 sys.dont_write_bytecode = True  # nothing written into the source tree
 sys.path.insert(0, str(SCRIPTS))
 import benchlib  # noqa: E402
+import default_lattice_study  # noqa: E402
 import summarize_results  # noqa: E402
 
 
@@ -144,6 +145,68 @@ class MainJobSummary(unittest.TestCase):
         self.tension(4.0e6, 50.0, True)
         summarize_results.main(["summarize_results.py", str(self.root)])
         self.assertIn("| tension | peak stress |", (self.root / "summary.md").read_text())
+
+
+class DefaultLatticeSummary(unittest.TestCase):
+    """default_lattice_study.py: the summary's verdicts follow the rows, and a case not run says so."""
+
+    @staticmethod
+    def row(scene, seed, peak, gf="", contacts="on", ends="free", alpha="8", overlap="0.001", error="0.004",
+            stop=None, speed=None):
+        return {"elements": "5700", "seed": str(seed), "ends": ends, "alpha": alpha, "contacts": contacts,
+                "speed_m_s": speed or ("0.0016" if scene == "tension" else "0.0125"), "dt_ratio": "0.5",
+                "peak_MPa": str(peak), "Gf_J_m2": str(gf), "largest_overlap": overlap, "max_energy_error": error,
+                "stop_reason": stop or ("complete_failure" if scene == "tension" else "softening_reached"),
+                "E_mu_Pa": "1.95e11", "r_mu": "0.60", "wall_s": "100", "load_before": "0.1"}
+
+    def verdicts(self, tension, compression):
+        out = {}
+        for line in default_lattice_study.summary(tension, compression).splitlines()[2:]:
+            cells = [c.strip() for c in line.strip("|").split("|")]
+            out[cells[0]] = cells[3]
+        return out
+
+    def tension(self, peak, gf, stop=None):
+        return [self.row("tension", k, peak, gf, stop=stop) for k in range(1, 6)]
+
+    def compression(self, peak, overlap="0.001"):
+        return [self.row("compression", k, peak, contacts="on", overlap=overlap) for k in range(1, 4)]
+
+    def test_the_papers_values_agree(self):
+        v = self.verdicts(self.tension(4.1, 48.8), self.compression(43.0))
+        self.assertEqual(v["tension peak (Fig. 7, 9)"], "yes")
+        self.assertEqual(v["dissipated G_f (Table 4), input 50 J/m^2"], "yes")
+        self.assertEqual(v["failure in tension (Fig. 7)"], "yes")
+        self.assertEqual(v["compression peak, free ends (Fig. 16)"], "yes")
+        self.assertEqual(v["compression / tension (section 3.3)"], "yes")
+
+    def test_four_times_the_energy_a_tail_and_a_low_peak_do_not(self):
+        v = self.verdicts(self.tension(4.1, 200.0, stop="max_strain"), self.compression(33.0))
+        self.assertEqual(v["dissipated G_f (Table 4), input 50 J/m^2"], "**no**")
+        self.assertEqual(v["failure in tension (Fig. 7)"], "**no**")
+        self.assertEqual(v["compression peak, free ends (Fig. 16)"], "**no**")
+        self.assertEqual(v["compression / tension (section 3.3)"], "**no**")
+
+    def test_interpenetration_and_a_broken_balance_are_flagged(self):
+        c = self.compression(43.0, overlap="0.3")
+        c[0]["max_energy_error"] = "0.05"
+        v = self.verdicts(self.tension(4.1, 48.8), c)
+        self.assertTrue(v["no interpenetration of unbonded elements (section 2.4: DEM contact)"].startswith("**no**"))
+        self.assertTrue(v["energy balance (not in the paper)"].startswith("**no**"))
+
+    def test_cases_not_run_say_so(self):
+        v = self.verdicts([], [])
+        self.assertIn("tension at 5700 elements (Fig. 7, 9, Table 4)", v)
+        self.assertIn("alpha in compression (Fig. 19)", v)
+        text = default_lattice_study.summary([], [])
+        self.assertIn(default_lattice_study.NOT_RERUN, text)
+
+    def test_alpha_in_compression_must_rise(self):
+        c = self.compression(43.0)
+        for alpha, peak in (("2", 30.0), ("16", 41.0)):
+            c.append(self.row("compression", 1, peak, contacts="on", alpha=alpha))
+        v = self.verdicts(self.tension(4.1, 48.8), c)
+        self.assertEqual(v["alpha in compression (Fig. 19)"], "**no**")
 
 
 if __name__ == "__main__":
