@@ -500,37 +500,32 @@ public:
       throw dbm::io_error(about + "has a payload of " + std::to_string(payload.size()) +
                           " bytes, shorter than its header");
     checkpoint::reader r{payload};
-    // The contacts' part has a size of its own, between the lattice's and the caller's.
-    std::uint64_t slip_count = 0;
-    if (payload.size() >= fixed + 8) slip_count = checkpoint::reader{payload, fixed}.value<std::uint64_t>();
-    if (slip_count > (payload.size() - fixed) / slip_size)
-      throw dbm::io_error(about + "holds " + std::to_string(slip_count) + " contact springs in " +
-                          std::to_string(payload.size()) + " bytes");
-    const std::size_t own = fixed + 8 + std::size_t(slip_count) * slip_size + 8;
-    std::vector<std::pair<std::pair<int, int>, vec3<T>>> slips;
-    double contact_friction = 0;
-    if (payload.size() >= own) {
-      checkpoint::reader c{payload, fixed + 8};
-      slips.resize(std::size_t(slip_count));
-      for (auto& e : slips) {
-        e.first.first = c.value<std::int32_t>(), e.first.second = c.value<std::int32_t>();
-        c.raw(e.second.data(), 3 * sizeof(T));
-      }
-      contact_friction = c.value<double>();
-    }
-    const bool contact_friction_here = contacts_ && contacts_->friction();
-    if ((!slips.empty() || contact_friction != 0) && !contact_friction_here)
-      throw dbm::io_error(about + "holds the friction state of contacts (" + std::to_string(slips.size()) +
-                          " springs), which this integrator has " + (contacts_ ? "without friction" : "off"));
     const auto scalar_size = r.value<std::uint32_t>();
     const auto ne = r.value<std::uint64_t>(), nb = r.value<std::uint64_t>(), ng = r.value<std::uint64_t>(),
                fp = r.value<std::uint64_t>();
-    if (payload.size() < own + 8 || scalar_size != scalar_tag() || ne != std::uint64_t(element_count()) ||
+    // The lattice's part, then the contacts' (a count, the springs, their
+    // dissipation), then the caller's: at least fixed + 3 x 8 bytes.
+    if (payload.size() < fixed + 24 || scalar_size != scalar_tag() || ne != std::uint64_t(element_count()) ||
         nb != std::uint64_t(beam_count()) || ng != std::uint64_t(group_count()) || fp != fingerprint())
       throw dbm::io_error(about + "is of another lattice, scalar type, time step or group set (" +
                           std::to_string(ne) + " elements, " + std::to_string(nb) + " beams, " +
                           std::to_string(ng) + " groups, " + std::to_string(scalar_size % 256) + "-byte scalars" +
                           (scalar_size >= 256 ? ", " + std::to_string(scalar_size / 256) + "-byte beams" : "") + ")");
+    checkpoint::reader c{payload, fixed, about};
+    const auto slip_count = c.value<std::uint64_t>();
+    if (slip_count > (payload.size() - fixed - 24) / slip_size)
+      throw dbm::io_error(about + "holds " + std::to_string(slip_count) + " contact springs in " +
+                          std::to_string(payload.size()) + " bytes");
+    std::vector<std::pair<std::pair<int, int>, vec3<T>>> slips(static_cast<std::size_t>(slip_count));
+    for (auto& e : slips) {
+      e.first.first = c.value<std::int32_t>(), e.first.second = c.value<std::int32_t>();
+      c.raw(e.second.data(), 3 * sizeof(T));
+    }
+    const double contact_friction = c.value<double>();
+    const std::size_t own = c.at;
+    if ((!slips.empty() || contact_friction != 0) && !(contacts_ && contacts_->friction()))
+      throw dbm::io_error(about + "holds the friction state of contacts (" + std::to_string(slips.size()) +
+                          " springs), which this integrator has " + (contacts_ ? "without friction" : "off"));
     checkpoint::reader tail{payload, own};
     const auto ext_size = tail.value<std::uint64_t>();
     if (ext_size != payload.size() - own - 8)
