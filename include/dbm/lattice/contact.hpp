@@ -140,12 +140,9 @@ public:
     torque_j_.assign(pairs_.size(), vec::Zero());
   }
   bool friction() const { return mu_ > T(0); }
-  T friction_coefficient() const { return mu_; }
   T tangential_stiffness(int i, int j) const { return kt_over_kn_ * stiffness(i, j); }
   /// The energy the slides have dissipated since the list was made (J).
   double dissipated_friction() const { return dissipated_; }
-  /// Pair k's tangential spring u (m; zero without friction or out of overlap).
-  vec slip(std::size_t k) const { return friction() ? slip_[k] : vec::Zero(); }
   /// The pairs with a stretched tangential spring, (i, j, u): a checkpoint's part.
   std::vector<std::pair<std::pair<int, int>, vec>> slips() const {
     std::vector<std::pair<std::pair<int, int>, vec>> out;
@@ -263,31 +260,15 @@ public:
   }
 
   /// Every listed pair's force on its element j (element i gets minus it).
-  void compute(const std::vector<vec>& x, [[maybe_unused]] int parallel_threshold) {
-    const int np = int(pairs_.size());
-#pragma omp parallel for schedule(static) if (np >= parallel_threshold)
-    for (int k = 0; k < np; ++k) {
-      const int i = pairs_[std::size_t(k)].first, j = pairs_[std::size_t(k)].second;
-      const vec d = x[std::size_t(j)] - x[std::size_t(i)];
-      const T sum = radius_[std::size_t(i)] + radius_[std::size_t(j)];
-      const T dist2 = d.squaredNorm();
-      const bool on = dist2 < sum * sum;
-      active_[std::size_t(k)] = on;
-      if (on) {
-        const T dist = std::sqrt(dist2);
-        force_[std::size_t(k)] = (k_factor_ * sum * (sum - dist) / dist) * d;
-      }
-    }
-  }
-
-  /// compute() with friction: v, w the elements' velocities and angular
-  /// velocities over the step just taken (the half-step ones of velocity
-  /// Verlet), dt its length (0: no sliding, as at set-up).  The slides'
-  /// dissipation is summed in pair order.
+  /// With friction also its torques, from v, w the elements' velocities and
+  /// angular velocities over the step just taken (the half-step ones of
+  /// velocity Verlet) and dt its length (0: no sliding, as at set-up); the
+  /// slides' dissipation is summed in pair order.  Without friction v, w and dt
+  /// are not read.
   void compute(const std::vector<vec>& x, const std::vector<vec>& v, const std::vector<vec>& w, T dt,
                [[maybe_unused]] int parallel_threshold) {
-    if (!friction()) return compute(x, parallel_threshold);
     const int np = int(pairs_.size());
+    const bool fr = friction();
 #pragma omp parallel for schedule(static) if (np >= parallel_threshold)
     for (int k = 0; k < np; ++k) {
       const std::size_t kk = std::size_t(k);
@@ -297,6 +278,13 @@ public:
       const T dist2 = d.squaredNorm();
       const bool on = dist2 < sum * sum;
       active_[kk] = on;
+      if (!fr) {
+        if (on) {
+          const T dist = std::sqrt(dist2);
+          force_[kk] = (k_factor_ * sum * (sum - dist) / dist) * d;
+        }
+        continue;
+      }
       step_dissipation_[kk] = 0;
       if (!on) {
         slip_[kk] = vec::Zero();
@@ -325,9 +313,10 @@ public:
       torque_j_[kk] = aj.cross(Ft);
       torque_i_[kk] = ai.cross(-Ft);
     }
-    double sum = 0;
-    for (int k = 0; k < np; ++k) sum += step_dissipation_[std::size_t(k)];
-    dissipated_ += sum;
+    if (!fr) return;
+    double total = 0;
+    for (int k = 0; k < np; ++k) total += step_dissipation_[std::size_t(k)];
+    dissipated_ += total;
   }
 
   /// Adds to f[i] the sum of element i's pair forces in overlap, in its fixed

@@ -359,8 +359,6 @@ public:
     // An element touches at most o.neighbours others; those it is bonded to
     // act through their beams, already in the bound (and at least as stiff:
     // the closure's face), so at most o.neighbours - (its beams) are contacts.
-    std::vector<int> bonded(position_.size(), 0);
-    for (const auto& b : beams_) ++bonded[b.bond.i], ++bonded[b.bond.j];
     // Gershgorin rows of one contact at the stiffest partner: the normal spring
     // on the translations; with friction the tangential one too, with its lever
     // arms (at most the radii) coupling translations and rotations.
@@ -368,7 +366,7 @@ public:
     for (int i = 0; i < element_count(); ++i) {
       const double k = k_factor * (double(radius_[i]) + r_max), m = double(mass_[i]), I = double(inertia_[i]);
       const double kt = friction ? kt_over_kn * k : 0, a = double(radius_[i]);
-      const int contacts = std::max(0, o.neighbours - bonded[i]);
+      const int contacts = std::max(0, o.neighbours - (ends_.offset[i + 1] - ends_.offset[i]));
       rows[i] = contacts * ((k + kt) / m + (k + kt) / std::sqrt(m * m_min) + kt * a / std::sqrt(m * I) +
                             kt * r_max / std::sqrt(m * I_min));
       if (friction)
