@@ -7,7 +7,9 @@ Runs build/examples/cylinder_SCENE once per (elements, seed, ends, alpha, contac
 dt ratio), one run at a time with --threads T, keeps one CSV row per run
 (docs/data/packed_SCENE.csv; rows of an earlier run of the script are kept, and a case it
 already holds is not run again), and writes the table, with the mean and range of the seeds
-of each case, between the markers packed-SCENE of docs/verification.md. The wall time of a
+of each case, between the markers packed-SCENE of docs/verification.md; from both scenes'
+CSVs it also writes that file's summary on the default lattice, docs/performance.md's time
+to solution and docs/img/default_SCENE.png. The wall time of a
 row is the program's run (set-up and calibration included, build excluded); rows measured
 while the machine was shared are not timings, so the script records the load average before
 each run.
@@ -314,7 +316,8 @@ def plot(scene, rows, png):
         panels.append(("Fig. 9: 5700 elements, 1.6 mm/s", [(r, f"seed {r['seed']}") for r in
                                                             sorted(t, key=lambda r: int(r["seed"]))],
                        (4.1, "paper f_t 4.1 MPa")))
-    panels = [(title, [(curve(r), label) for r, label in runs if curve(r)], paper) for title, runs, paper in panels]
+    panels = [(title, [(c, label) for c, label in ((curve(r), label) for r, label in runs) if c], paper)
+              for title, runs, paper in panels]
     panels = [p for p in panels if p[1]]
     if not panels:
         return False
@@ -362,9 +365,6 @@ def main():
     exe = pathlib.Path(a.build) / "examples" / f"cylinder_{a.scene}"
     path = pathlib.Path(a.csv or ROOT / "docs" / "data" / f"packed_{a.scene}.csv")
     rows = list(csv.DictReader(open(path))) if path.exists() else []
-    for r in rows:  # rows written before the column
-        if not r.get("end_strain"):
-            r["end_strain"] = end_strain(r.get("curve") or "")
     done = {key_of(r) for r in rows}
     for n in a.elements:
         for ends in (a.ends if comp else ["free"]):
